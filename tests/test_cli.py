@@ -1,0 +1,89 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from tether_num.cli import main
+from tether_num.injection import pendulum_rate
+
+ORBIT_KEYS = {
+    "system": {"M_kg", "m_kg", "tether_mass_kg", "L_km", "R_O_km", "OG_km", "GS_km", "epsilon",
+               "beta"},
+    "first_cut": {"u", "a_km", "e", "nu_i_rad", "theta0_rad", "dtheta0", "h_pg_km", "h_ag_km"},
+    "second_cut": {"theta_c_rad", "dtheta_c", "a_s_km", "e_s", "h_ps_km", "h_as_km"},
+    "one_cut": {"a_km", "e", "h_p_km", "h_a_km"},
+}
+
+
+def run_json(capsys, *argv):
+    assert main(list(argv)) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_orbit_json_has_the_documented_keys(capsys):
+    out = run_json(capsys, "orbit", "--json")
+    for block, keys in ORBIT_KEYS.items():
+        assert keys <= set(out[block]), block
+    assert out["system"]["m_kg"] == 0.0 and out["system"]["L_km"] == 20.0
+
+
+def test_orbit_system_options_override_the_preset(capsys):
+    out = run_json(capsys, "orbit", "--m", "5", "--length", "10", "--theta-m", "50",
+                   "--delta", "1", "--nu-c", "500", "--json")
+    assert out["system"]["m_kg"] == 5.0 and out["system"]["L_km"] == 10.0
+    assert out["first_cut"]["u"] == pytest.approx(pendulum_rate(50.0, 1.0))
+
+
+def test_orbit_summary_is_readable(capsys):
+    assert main(["orbit"]) == 0
+    text = capsys.readouterr().out
+    assert "perigee height" in text and "second cut" in text
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["orbit", "--theta-m", "90"], "theta_m_deg"),
+    (["orbit", "--delta", "70"], "delta_deg"),
+    (["orbit", "--m", "-1"], "end_mass_kg"),
+    (["orbit", "--length", "0"], "length_km"),
+    (["orbit", "--length", "5000"], "length_km"),
+    (["orbit", "--nu-c", "-10"], "after the first"),
+    (["orbit", "--length", "abc"], "invalid float"),
+    (["orbit", "--bogus"], "unrecognized"),
+])
+def test_bad_input_exits_2_with_one_line(capsys, argv, fragment):
+    assert exit_status(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert fragment in err and "\n" not in err
+
+
+def exit_status(argv):
+    """main's return value, or the status of the SystemExit that argparse raises."""
+    try:
+        return main(argv)
+    except SystemExit as exc:
+        return exc.code
+
+
+def test_python_dash_m_entry_point():
+    proc = subprocess.run([sys.executable, "-m", "tether_num", "orbit", "--json"],
+                          capture_output=True, text=True, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert "second_cut" in json.loads(proc.stdout)
+
+
+def test_python_dash_m_exit_status_on_bad_input():
+    proc = subprocess.run([sys.executable, "-m", "tether_num", "orbit", "--theta-m", "-3"],
+                          capture_output=True, text=True, check=False)
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "theta_m_deg" in proc.stderr
+
+
+def test_reproduce_list(capsys):
+    out = run_json(capsys, "reproduce", "--list", "--json")
+    assert {"fig3", "injection"} <= set(out["items"])
+
+
+def test_reproduce_unknown_item(capsys):
+    assert main(["reproduce", "--only", "fig99", "--out", "unused"]) == 2
+    assert "fig99" in capsys.readouterr().err

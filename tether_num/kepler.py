@@ -1,0 +1,101 @@
+"""Keplerian elements of a planar two-body orbit from a state vector.
+
+All functions work in the orbital plane: positions and velocities are 2-vectors (or arrays whose
+last axis has length 2), in any consistent units with the gravitational parameter ``mu``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .constants import MU_KM3_S2, R_E_KM
+from .errors import OrbitError
+
+CIRCULAR_E = 1e-14
+"""Below this eccentricity the apse line is undefined: the true anomaly is measured from +x."""
+
+
+@dataclass(frozen=True)
+class Elements:
+    """Planar Keplerian elements (scalars, or arrays for a batch of states).
+
+    Attributes
+    ----------
+    a : semimajor axis, units of the input position.
+    e : eccentricity.
+    e_vec : eccentricity (Runge–Lenz) vector, shape (..., 2).
+    nu : true anomaly of the state, rad, in (−π, π], measured in the direction of motion.
+    h : specific angular momentum (z component; positive for counter-clockwise motion).
+    """
+
+    a: np.ndarray
+    e: np.ndarray
+    e_vec: np.ndarray
+    nu: np.ndarray
+    h: np.ndarray
+
+    @property
+    def r_perigee(self) -> np.ndarray:
+        """Perigee radius a(1 − e)."""
+        return self.a * (1.0 - self.e)
+
+    @property
+    def r_apogee(self) -> np.ndarray:
+        """Apogee radius a(1 + e)."""
+        return self.a * (1.0 + self.e)
+
+
+def elements(r: np.ndarray, v: np.ndarray, mu: float = MU_KM3_S2) -> Elements:
+    """Elements of the orbit through position ``r`` with velocity ``v``.
+
+    Parameters
+    ----------
+    r, v : array_like, shape (..., 2)
+        Position and velocity in the orbital plane (e.g. km and km/s).
+    mu : float
+        Gravitational parameter in matching units (default: Earth, km³/s²).
+
+    Returns
+    -------
+    Elements
+        a from vis-viva, e from the eccentricity vector e = ((v² − μ/r) r − (r·v) v)/μ, and the true
+        anomaly as the signed angle from e to r, measured in the sense of the angular momentum. For
+        e below ``CIRCULAR_E`` the true anomaly is the polar angle of r.
+
+    Raises
+    ------
+    OrbitError
+        If the orbit is not elliptic (energy ≥ 0) or the motion is rectilinear.
+    """
+    r = np.asarray(r, dtype=float)
+    v = np.asarray(v, dtype=float)
+    rn = np.hypot(r[..., 0], r[..., 1])
+    v2 = v[..., 0] ** 2 + v[..., 1] ** 2
+    rv = r[..., 0] * v[..., 0] + r[..., 1] * v[..., 1]
+    h = r[..., 0] * v[..., 1] - r[..., 1] * v[..., 0]
+    inv_a = 2.0 / rn - v2 / mu
+    if np.any(~(inv_a > 0)):
+        raise OrbitError("the orbit is not elliptic (specific energy >= 0)")
+    if np.any(h == 0):
+        raise OrbitError("rectilinear motion: zero angular momentum")
+    a = 1.0 / inv_a
+    e_vec = ((v2 - mu / rn)[..., None] * r - rv[..., None] * v) / mu
+    e = np.hypot(e_vec[..., 0], e_vec[..., 1])
+    sense = np.sign(h)
+    cross = e_vec[..., 0] * r[..., 1] - e_vec[..., 1] * r[..., 0]
+    dot = e_vec[..., 0] * r[..., 0] + e_vec[..., 1] * r[..., 1]
+    nu = np.where(e > CIRCULAR_E, np.arctan2(sense * cross, dot),
+                  np.arctan2(sense * r[..., 1], r[..., 0]))
+    if np.any(e >= 1):
+        raise OrbitError(f"the orbit is not elliptic: e = {np.max(e):.6g} >= 1")
+    return Elements(a=a, e=e, e_vec=e_vec, nu=nu, h=h)
+
+
+def check_above_surface(el: Elements, what: str) -> None:
+    """Raise :class:`OrbitError` if the perigee of ``el`` (in km) is below the Earth's surface."""
+    rp = np.min(el.r_perigee)
+    if rp <= R_E_KM:
+        raise OrbitError(f"the perigee of {what} is below the Earth's surface: "
+                         f"h_p = {rp - R_E_KM:.6g} km (must be > 0)")
