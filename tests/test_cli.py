@@ -87,3 +87,63 @@ def test_reproduce_list(capsys):
 def test_reproduce_unknown_item(capsys):
     assert main(["reproduce", "--only", "fig99", "--out", "unused"]) == 2
     assert "fig99" in capsys.readouterr().err
+
+
+def test_stability_json(capsys):
+    out = run_json(capsys, "stability", "--m", "3", "--theta-m", "55", "--orbits", "3",
+                   "--modes", "2", "--json")
+    assert out["orbits"] == 3 and len(out["lambda"]) == 2 and out["m_kg"] == 3.0
+    assert set(out["verdict"]) == {"in_plane", "out_of_plane"}
+    assert set(out["envelope"]["in_plane"]) == {"initial_deviation", "initial_speed"}
+    assert out["slack"] is False
+
+
+def test_stability_grid_writes_a_table(capsys, tmp_path):
+    table = tmp_path / "grid.csv"
+    out = run_json(capsys, "stability", "--m", "0,5", "--theta-m", "52:53:1", "--orbits", "2",
+                   "--modes", "2", "--workers", "1", "--table", str(table), "--json")
+    assert [(c["m_kg"], c["theta_m_deg"]) for c in out["cases"]] == [
+        (0.0, 52.0), (0.0, 53.0), (5.0, 52.0), (5.0, 53.0)]
+    lines = table.read_text().splitlines()
+    assert lines[0].startswith("m_kg,theta_m_deg") and len(lines) == 5
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["stability", "--orbits", "0"], "orbits"),
+    (["stability", "--modes", "0"], "n_modes"),
+    (["stability", "--theta-m", "61:51:1"], "range"),
+    (["stability", "--theta-m", "90"], "theta_m_deg"),
+    (["stability", "--m", "x"], "not a number"),
+])
+def test_stability_bad_input(capsys, argv, fragment):
+    assert exit_status(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert fragment in err and "\n" not in err
+
+
+def test_eigen_json(capsys):
+    out = run_json(capsys, "eigen", "--m", "3", "--modes", "4", "--method", "shooting", "--json")
+    assert out["method"] == "shooting" and out["m_kg"] == 3.0 and len(out["lambda"]) == 4
+    assert out["lambda"][0] == pytest.approx(1.0, abs=1e-12)
+    assert out["lambda"] == sorted(out["lambda"])
+
+
+def test_eigen_eigenfunctions_and_system_options(capsys):
+    out = run_json(capsys, "eigen", "--modes", "2", "--eigenfunctions", "5", "--tether-mass", "3",
+                   "--json")
+    assert out["tether_mass_kg"] == 3.0 and len(out["sigma"]) == 5
+    assert len(out["psi"]) == 2 and all(row[-1] == pytest.approx(1.0) for row in out["psi"])
+
+
+@pytest.mark.parametrize("argv, fragment", [
+    (["eigen", "--modes", "0"], "n_modes"),
+    (["eigen", "--modes", "2.5"], "invalid int"),
+    (["eigen", "--method", "rayleigh"], "rayleigh"),
+    (["eigen", "--tether-mass", "0"], "tether_mass_kg"),
+    (["eigen", "--m", "-1"], "end_mass_kg"),
+    (["eigen", "--eigenfunctions", "1"], "n_points"),
+])
+def test_eigen_bad_input(capsys, argv, fragment):
+    assert exit_status(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert fragment in err and "\n" not in err

@@ -42,3 +42,26 @@ def test_injection_table_matches_the_library(tmp_path):
 
 def test_every_item_has_a_title():
     assert all(item.title for item in REGISTRY.values())
+
+
+def test_eigenmode_items(tmp_path):
+    """Figs. 9–11 and Table 1: files, and Table 1 (legendre) against an independent solver."""
+    from tether_num.modes import eigenvalues
+
+    written = reproduce(tmp_path, ["fig9", "fig10", "fig11", "table1"], progress=False)
+    assert {p.name for paths in written.values() for p in paths} == {
+        "fig9.png", "fig9.csv", "fig10.png", "fig10.csv", "fig11.png", "fig11.csv",
+        "table1.csv", "table1.md"}
+    header, rows = read_csv(tmp_path / "table1.csv")
+    assert header == ["m_kg", "lambda_2", "lambda_3", "lambda_4", "lambda_5", "lambda_6"]
+    table = np.array(rows, dtype=float)
+    assert table[:, 0].tolist() == [0, 1, 2, 3, 4, 5, 6, 10, 15]
+    for m, *lams in table[[0, 3, -1]]:
+        shooting = eigenvalues(SEDSAT.replace(end_mass_kg=m), 6, "shooting").lambdas[1:]
+        assert np.allclose(lams, shooting, rtol=1e-9, atol=0)
+    header, rows = read_csv(tmp_path / "fig10.csv")
+    curves = np.array(rows, dtype=float)
+    assert np.allclose(curves[:, 1], 1.0, atol=1e-12)                  # λ_1 = 1 for every m
+    assert np.all(np.diff(curves[:, 2:], axis=0) > 0)                  # λ_2..6 grow with m
+    header, rows = read_csv(tmp_path / "fig9.csv")
+    assert abs(float(rows[0][header.index("P_m0")])) < 1e-15             # a free end is slack

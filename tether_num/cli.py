@@ -78,6 +78,26 @@ def add_json_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
+def parse_values(text: str) -> list[float]:
+    """Numbers from "0,3,5" or inclusive ranges "51:61:1" (start:stop:step), mixed freely."""
+    values: list[float] = []
+    for part in text.split(","):
+        fields = part.strip().split(":")
+        try:
+            numbers = [float(f) for f in fields]
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{part!r} is not a number or a range start:stop:step")
+        if len(numbers) == 1:
+            values.extend(numbers)
+        elif len(numbers) == 3 and numbers[2] > 0 and numbers[1] >= numbers[0]:
+            count = int(math.floor((numbers[1] - numbers[0]) / numbers[2] + 1e-9)) + 1
+            values.extend(numbers[0] + k * numbers[2] for k in range(count))
+        else:
+            raise argparse.ArgumentTypeError(f"range {part!r} must be start:stop:step with "
+                                             "step > 0 and stop >= start")
+    return values
+
+
 def _format_table(rows: list[tuple[str, float, str]]) -> str:
     width = max(len(name) for name, _, _ in rows)
     return "\n".join(f"  {name:<{width}}  {value:>14.8g} {unit}" for name, value, unit in rows)
@@ -92,22 +112,34 @@ def _configure_orbit(p: argparse.ArgumentParser) -> None:
                    help="libration angle delta at the first cut, deg (default 2)")
     p.add_argument("--nu-c", type=float, default=540.0, metavar="DEG",
                    help="true anomaly of G at the second cut, deg (default 540)")
+    p.add_argument("--order", type=int, default=1, metavar="K",
+                   help="truncation order of the epsilon-expansions in the 'approx' block: 1, 2 or 3 "
+                        "(default 1); the second cut is expanded to order 2 at most, and the order "
+                        "it used is reported as second_cut_order")
+    p.add_argument("--lifetime", action="store_true",
+                   help="add the lifetimes (two-cut, one-cut, G's orbit, ideal) in a 'lifetime' block")
+    p.add_argument("--lifetime-method", choices=("auto", "king-hele", "numerical"), default="auto",
+                   help="King-Hele's Eq. 3, the numerical decay, or auto: King-Hele if every "
+                        "e < 0.02 (default auto)")
     add_system_options(p)
     add_json_option(p)
 
 
 def _run_orbit(args: argparse.Namespace) -> tuple[dict, str]:
+    from .approx import approximate_injection
     from .injection import first_cut, one_cut, second_cut
 
     system = system_from_args(args)
     first = first_cut(system, args.theta_m, args.delta)
     second = second_cut(first, args.nu_c)
     single = one_cut(system, args.theta_m, args.delta)
+    approx = approximate_injection(second, args.order)
     payload = {
         "system": system.to_dict(),
         "first_cut": first.to_dict(),
         "second_cut": second.to_dict(),
         "one_cut": single.to_dict(),
+        "approx": approx.to_dict(),
     }
     summary = "\n".join([
         f"Two-cut injection: m = {system.end_mass_kg:g} kg, theta_M = {args.theta_m:g} deg, "
@@ -128,7 +160,23 @@ def _run_orbit(args: argparse.Namespace) -> tuple[dict, str]:
         _format_table([("a", single.a_km, "km"), ("e", single.e, ""),
                        ("perigee height", single.h_p_km, "km"),
                        ("apogee height", single.h_a_km, "km")]),
+        f"epsilon-expansion (order {approx.order}; second cut order {approx.second.order}):",
+        _format_table([("G perigee height", approx.first.h_p_km, "km"),
+                       ("G apogee height", approx.first.h_a_km, "km"),
+                       ("satellite perigee height", approx.second.h_p_km, "km"),
+                       ("satellite apogee height", approx.second.h_a_km, "km")]),
     ])
+    if args.lifetime:
+        from .lifetime import injection_lifetimes
+
+        lives = injection_lifetimes(second, single, method=args.lifetime_method)
+        payload["lifetime"] = lives.to_dict()
+        summary += "\n" + "\n".join([
+            f"lifetime ({lives.method}{'' if lives.valid else ', outside its validity range'}):",
+            _format_table([("two cuts", lives.two_cut.lifetime_days, "days"),
+                           ("one cut", lives.one_cut.lifetime_days, "days"),
+                           ("G's orbit", lives.g_orbit.lifetime_days, "days"),
+                           ("ideal cuts", lives.ideal.lifetime_days, "days")])])
     return payload, summary
 
 
@@ -156,8 +204,200 @@ def _run_reproduce(args: argparse.Namespace) -> tuple[dict, str]:
     return {"out": str(args.out), "files": files}, summary
 
 
+# --- tether derive -------------------------------------------------------------------------------
+
+def _configure_derive(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--check", action="store_true",
+                   help="regenerate in memory and fail with a diff if the committed code is stale")
+    add_json_option(p)
+
+
+def _run_derive(args: argparse.Namespace) -> tuple[dict, str]:
+    import time
+
+    from tether_sym import codegen  # sympy is needed by this command only
+
+    start = time.perf_counter()
+    if args.check:
+        diff = codegen.check()
+        if diff:
+            sys.stderr.write(diff)
+            raise TetherError(f"the generated code in {codegen.GENERATED_DIR} is stale (diff above): "
+                              "run `tether derive`")
+        files, summary = [], f"generated code in {codegen.GENERATED_DIR} is current"
+    else:
+        files = [str(path) for path in codegen.write()]
+        summary = "wrote " + ", ".join(files)
+    seconds = time.perf_counter() - start
+    return ({"check": args.check, "files": files, "seconds": seconds},
+            f"{summary} ({seconds:.1f} s)")
+
+
+# --- tether stability ----------------------------------------------------------------------------
+
+def _configure_stability(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--m", type=parse_values, default=[0.0], metavar="KG",
+                   help="end mass(es) m, kg: a value, a list 0,3,5 or a range 0:15:5 (default 0)")
+    p.add_argument("--theta-m", type=parse_values, default=[55.0], metavar="DEG",
+                   help="libration amplitude(s) theta_M before the first cut (delta = 0), deg "
+                        "(default 55)")
+    p.add_argument("--orbits", type=int, default=100, metavar="K", help="orbits of G (default 100)")
+    p.add_argument("--modes", type=int, default=6, metavar="N", help="transverse modes (default 6)")
+    p.add_argument("--integrator", choices=("auto", "numba", "numpy"), default="auto",
+                   help="compiled DOP853 (numba) or solve_ivp with numpy (default auto)")
+    p.add_argument("--workers", type=int, default=None, metavar="W",
+                   help="processes for a grid of cases (default: all cores)")
+    p.add_argument("--table", type=Path, default=None, metavar="CSV",
+                   help="also write the verdict table of the cases to this CSV file")
+    add_system_options(p, skip=("--m",))
+    add_json_option(p)
+
+
+def _run_stability(args: argparse.Namespace) -> tuple[dict, str]:
+    from concurrent.futures import ProcessPoolExecutor
+
+    from .stability import stability_table, stability_sweep
+
+    system = system_from_args(args)
+    options = {"orbits": args.orbits, "n_modes": args.modes, "integrator": args.integrator}
+    cases = len(args.m) * len(args.theta_m)
+    if cases == 1:
+        results = stability_sweep(system, args.m, args.theta_m, progress=False, **options)
+    else:
+        with ProcessPoolExecutor(max_workers=args.workers) as pool:
+            results = stability_sweep(system, args.m, args.theta_m, executor=pool, **options)
+    header, rows = stability_table(results)
+    if args.table is not None:
+        from .paper import write_csv
+
+        write_csv(args.table, {name: [row[k] for row in rows] for k, name in enumerate(header)})
+    summary = "\n".join(["  ".join(f"{h:>14}" for h in header)]
+                        + ["  ".join(f"{str(x):>14}" for x in row) for row in rows])
+    payload = results[0].to_dict() if cases == 1 else {"cases": [r.to_dict() for r in results]}
+    return payload, summary
+
+
+# --- tether tension-limit ------------------------------------------------------------------------
+
+def _configure_tension_limit(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--delta", type=float, default=2.0, metavar="DEG",
+                   help="libration angle delta at the first cut, deg (default 2)")
+    p.add_argument("--orbits", type=int, default=2, metavar="N",
+                   help="orbits of G after the first cut in which the tether must stay taut "
+                        "(default 2)")
+    add_system_options(p)
+    add_json_option(p)
+
+
+def _run_tension_limit(args: argparse.Namespace) -> tuple[dict, str]:
+    from .tension import CIRCULAR_TENSION_LIMIT_DEG, tension_limit
+
+    system = system_from_args(args)
+    limit = tension_limit(system, args.delta, 360.0 * args.orbits)
+    payload = {**limit.to_dict(), "circular_theta_m_deg": CIRCULAR_TENSION_LIMIT_DEG}
+    summary = (f"tension limit: theta_M = {limit.theta_m_deg:.6f} deg (m = "
+               f"{system.end_mass_kg:g} kg, delta = {args.delta:g} deg, {args.orbits} orbits; "
+               f"G first vanishes at nu = "
+               f"{limit.nu_slack_deg:.2f} deg)\ncircular orbit: arcsin sqrt(5/6) = "
+               f"{CIRCULAR_TENSION_LIMIT_DEG:.6f} deg")
+    return payload, summary
+
+
+# --- tether optimize -----------------------------------------------------------------------------
+
+_OPTIMUM_COLUMNS = ("m_kg", "theta_m_deg", "delta_deg", "nu_c_deg", "lifetime_days",
+                    "one_cut_lifetime_days", "ideal_lifetime_days", "h_ps_km", "h_as_km", "valid")
+
+
+def _configure_optimize(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--m", type=parse_values, default=[0.0], metavar="KG",
+                   help="end mass(es) m, kg: a value, a list 0,3,5 or a range 0:40:1 (default 0)")
+    p.add_argument("--orbits", type=int, default=2, metavar="N",
+                   help="search the second cut over N orbits of G after the first (default 2)")
+    p.add_argument("--theta-m", type=float, default=60.0, metavar="DEG",
+                   help="start theta_M of the search (fixed with --reduced), deg (default 60)")
+    p.add_argument("--delta", type=float, default=2.0, metavar="DEG",
+                   help="start delta of the search (fixed with --reduced), deg (default 2)")
+    p.add_argument("--reduced", action="store_true",
+                   help="hold theta_M and delta fixed and optimise nu_c only")
+    p.add_argument("--workers", type=int, default=None, metavar="W",
+                   help="processes for several masses (default: all cores)")
+    p.add_argument("--table", type=Path, default=None, metavar="CSV",
+                   help="also write the table of optima to this CSV file")
+    add_system_options(p, skip=("--m",))
+    add_json_option(p)
+
+
+def _run_optimize(args: argparse.Namespace) -> tuple[dict, str]:
+    from concurrent.futures import ProcessPoolExecutor
+
+    from .optimize import optimize, sweep
+
+    system = system_from_args(args)
+    start = (args.theta_m, args.delta)
+    if len(args.m) == 1:
+        optima = [optimize(system.replace(end_mass_kg=args.m[0]), args.orbits, start, args.reduced)]
+    else:
+        with ProcessPoolExecutor(max_workers=args.workers) as pool:
+            optima = sweep(args.m, system, args.orbits, args.reduced, start, executor=pool)
+    rows = [[o.to_dict()[k] for k in _OPTIMUM_COLUMNS] for o in optima]
+    if args.table is not None:
+        from .paper import write_csv
+
+        write_csv(args.table, {k: [row[j] for row in rows] for j, k in enumerate(_OPTIMUM_COLUMNS)})
+    summary = "\n".join(["  ".join(f"{h:>21}" for h in _OPTIMUM_COLUMNS)]
+                        + ["  ".join(f"{x:>21.10g}" if isinstance(x, float) else f"{str(x):>21}"
+                                     for x in row) for row in rows])
+    payload = optima[0].to_dict() if len(optima) == 1 else {"optima": [o.to_dict() for o in optima]}
+    return payload, summary
+
+
+# --- tether eigen --------------------------------------------------------------------------------
+
+def _configure_eigen(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--modes", type=int, default=6, metavar="N",
+                   help="number of transverse modes, from lambda_1 (default 6)")
+    p.add_argument("--method", default="spectral", metavar="NAME",
+                   help="eigen-solver: spectral, shooting, legendre, or perturbation (the series in "
+                        "GS/L, m = 0 only) (default spectral)")
+    p.add_argument("--order", type=int, default=3, metavar="K",
+                   help="perturbation only: truncation order in GS/L, 0-8 (default 3)")
+    p.add_argument("--eigenfunctions", type=int, default=None, metavar="K",
+                   help="also sample every eigenfunction (Psi(sigma_S) = 1) at K equally spaced sigma")
+    add_system_options(p)
+    add_json_option(p)
+
+
+def _run_eigen(args: argparse.Namespace) -> tuple[dict, str]:
+    from .modes import eigenfunctions, eigenvalues
+
+    system = system_from_args(args)
+    if args.eigenfunctions is None:
+        result = modes = eigenvalues(system, args.modes, args.method, order=args.order)
+    else:
+        result = eigenfunctions(system, args.modes, args.method, n_points=args.eigenfunctions,
+                                order=args.order)
+        modes = result.modes
+    lines = [f"transverse eigenvalues ({modes.method}): m = {system.end_mass_kg:g} kg, "
+             f"M = {system.sat_mass_kg:g} kg, rho*L = {system.tether_mass_kg:g} kg"]
+    lines += [f"  lambda_{i} = {value:.15g}" for i, value in enumerate(modes.lambdas, start=1)]
+    if args.eigenfunctions is not None:
+        lines.append(f"eigenfunctions sampled at {args.eigenfunctions} sigma: see --json")
+    return result.to_dict(), "\n".join(lines)
+
+
 COMMANDS: dict[str, Command] = {
     "orbit": Command("final orbit of the two-cut injection (exact)", _configure_orbit, _run_orbit),
+    "derive": Command("derive the expansions and write tether_num/_generated (sympy)",
+                      _configure_derive, _run_derive),
+    "stability": Command("stability of the transverse modes over K orbits (Eq. 9)",
+                         _configure_stability, _run_stability),
+    "tension-limit": Command("theta_M at which the tether first goes slack between the cuts",
+                             _configure_tension_limit, _run_tension_limit),
+    "optimize": Command("cut parameters (theta_M, delta, nu_c) of maximum lifetime",
+                        _configure_optimize, _run_optimize),
+    "eigen": Command("eigenvalues (and eigenfunctions) of the tether's transverse modes",
+                     _configure_eigen, _run_eigen),
     "reproduce": Command("write the paper's figures and tables into a folder",
                          _configure_reproduce, _run_reproduce),
 }

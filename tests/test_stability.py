@@ -1,0 +1,237 @@
+import math
+import warnings
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from tether_num import SEDSAT, IntegrationError, ParameterError, ValidityWarning
+from tether_num.injection import first_cut, integrate_libration
+from tether_num.stability import (
+    BOUNDED_GROWTH, coefficients, integrate_time_equations, numba_available, orbit_peaks,
+    stability, stability_sweep, verdict,
+)
+
+needs_numba = pytest.mark.skipif(not numba_available(), reason="numba (the fast extra) missing")
+
+
+def column(direction, solution, mode, n_modes):
+    """Index of an amplitude X in the state vector (after θ, θ')."""
+    return 2 + (2 * direction + solution) * n_modes + mode
+
+
+# --- the coefficients ----------------------------------------------------------------------------
+
+def test_mode_one_coefficients_are_the_libration_variational_equations():
+    """G − H = 3 cos 2θ/κ (in plane) and G + 1/κ = (1 + θ')² + 3 cos²θ/κ (out of plane)."""
+    rng = np.random.default_rng(1)
+    nu, theta, dtheta = rng.uniform(-7, 7, 50), rng.uniform(-1.5, 1.5, 50), rng.uniform(-2, 2, 50)
+    e = 0.05
+    kappa, damping, accel, g, h = coefficients(nu, theta, dtheta, e)
+    np.testing.assert_allclose(kappa, 1 + e * np.cos(nu))
+    np.testing.assert_allclose(g - h, 3 * np.cos(2 * theta) / kappa, atol=1e-13)
+    np.testing.assert_allclose(g + 1 / kappa, (1 + dtheta) ** 2 + 3 * np.cos(theta) ** 2 / kappa,
+                               atol=1e-13)
+    # θ'' of Eq. 2 solved for θ''
+    np.testing.assert_allclose(
+        kappa * accel - 2 * e * np.sin(nu) * (1 + dtheta) + 3 * np.sin(theta) * np.cos(theta), 0,
+        atol=1e-13)
+
+
+@pytest.mark.parametrize("integrator", ["numpy", pytest.param("numba", marks=needs_numba)])
+def test_in_plane_mode_one_is_the_derivative_of_the_libration(integrator):
+    """Z_1 (λ = 1) from (1, 0) and (0, 1) equals ∂θ/∂θ_0 and ∂θ/∂θ'_0 by finite differences."""
+    first = first_cut(SEDSAT, 58.0, 0.0)
+    orbits, step = 3, 1e-6
+    _, ends, _, _, _ = integrate_time_equations(first.e, first.nu_i_rad, first.theta0_rad,
+                                                first.dtheta0, [1.0], orbits, rtol=1e-12,
+                                                atol=1e-13, integrator=integrator)
+    nu = first.nu_i_rad + 2 * math.pi * np.arange(1, orbits + 1)
+
+    def theta_at(theta0, dtheta0):
+        sol = integrate_libration(first.e, first.nu_i_rad, theta0, dtheta0, nu[-1], 1e-13, 1e-14)
+        return sol(nu)[0]
+
+    d_theta0 = (theta_at(first.theta0_rad + step, first.dtheta0)
+                - theta_at(first.theta0_rad - step, first.dtheta0)) / (2 * step)
+    d_dtheta0 = (theta_at(first.theta0_rad, first.dtheta0 + step)
+                 - theta_at(first.theta0_rad, first.dtheta0 - step)) / (2 * step)
+    np.testing.assert_allclose(ends[:, column(1, 0, 0, 1)], d_theta0, rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(ends[:, column(1, 1, 0, 1)], d_dtheta0, rtol=1e-6, atol=1e-6)
+    # the libration itself rides along unchanged
+    np.testing.assert_allclose(ends[:, 0], theta_at(first.theta0_rad, first.dtheta0), atol=1e-9)
+
+
+# --- Floquet theory in the circular orbit ---------------------------------------------------------
+
+def floquet(lam, theta_m, out_of_plane):
+    """Largest Floquet multiplier modulus of one mode over a libration period (e = 0), the period
+    and the monodromy trace, from the monodromy matrix integrated independently with solve_ivp."""
+    dtheta0 = math.sqrt(3) * math.sin(theta_m)
+
+    def rhs(nu, y):
+        theta, dtheta = y[0], y[1]
+        g = (1 + dtheta) ** 2 - (1 - 3 * math.cos(theta) ** 2)
+        h = 3 * math.sin(theta) ** 2 + 2 * dtheta + dtheta**2
+        q = lam * g + 1.0 if out_of_plane else lam * g - h
+        return [dtheta, -3 * math.sin(theta) * math.cos(theta),
+                y[3], -q * y[2], y[5], -q * y[4]]
+
+    def back_at_bottom(nu, y):
+        return y[0]
+    back_at_bottom.direction = 1.0
+
+    sol = solve_ivp(rhs, (0, 40), [0, dtheta0, 1, 0, 0, 1], method="DOP853", rtol=1e-12,
+                    atol=1e-13, events=back_at_bottom)
+    period = sol.t_events[0][1]  # the first event is the start itself
+    x = sol.y_events[0][1]
+    monodromy = np.array([[x[2], x[4]], [x[3], x[5]]])
+    return np.max(np.abs(np.linalg.eigvals(monodromy))), period, np.trace(monodromy)
+
+
+@pytest.mark.parametrize("out_of_plane", [True, False], ids=["out_of_plane", "in_plane"])
+def test_circular_orbit_growth_matches_floquet_multipliers(out_of_plane):
+    """Small-amplitude libration in a circular orbit: the time equations are Hill equations with
+    the libration period; their multipliers predict growth (|μ| > 1) or boundedness (|tr| < 2)."""
+    theta_m = math.radians(30.0)
+    lambdas = np.linspace(1.0, 12.0, 111)
+    floquets = [floquet(lam, theta_m, out_of_plane) for lam in lambdas]
+    rates = np.array([math.log(mu) * 2 * math.pi / period for mu, period, _ in floquets])
+    unstable = int(np.argmax(rates))
+    stable = [k for k, (_, _, trace) in enumerate(floquets) if abs(trace) < 1.8]
+    assert rates[unstable] > 0.2 and len(stable) >= 3
+    chosen = [unstable, *stable[:: len(stable) // 3][:3]]
+    envelope, _, _, _, _ = integrate_time_equations(0.0, 0.0, 0.0, math.sqrt(3) * math.sin(theta_m),
+                                                    lambdas[chosen], orbits=60)
+    d = 0 if out_of_plane else 1
+    for k, index in enumerate(chosen):
+        for s in range(2):
+            env = envelope[d, s, k]
+            if index == unstable:
+                assert verdict(env) == "unbounded"
+                late = np.polyfit(np.arange(30, 60), np.log(env[30:]), 1)[0]
+                assert late == pytest.approx(rates[index], rel=0.03)
+            else:
+                assert verdict(env) == "bounded"
+
+
+# --- envelopes, verdicts, convergence -------------------------------------------------------------
+
+def test_orbit_peaks_finds_the_extremum_inside_a_step():
+    nu = np.linspace(0, 2 * math.pi, 40)
+    x = np.cos(3 * nu + 0.4)[:, None] * np.array([1.0, 2.0])
+    v = -3 * np.sin(3 * nu + 0.4)[:, None] * np.array([1.0, 2.0])
+    peaks = orbit_peaks(nu, x, v)
+    np.testing.assert_allclose(peaks, [1.0, 2.0], rtol=1e-4)
+    assert np.all(peaks >= np.abs(x).max(axis=0))
+
+
+def test_verdict_thresholds():
+    k = np.arange(1, 101, dtype=float)
+    wobble = 1 + 0.3 * np.sin(k)
+    assert verdict(wobble) == "bounded"
+    assert verdict(0.99 * BOUNDED_GROWTH * np.ones(100) * np.r_[1.0, np.ones(99)]) == "bounded"
+    assert verdict(k * wobble) == "secular"
+    assert verdict(np.exp(0.1 * k) * wobble) == "unbounded"
+    # exponential but too slow to gain an e-fold in the second half: not unbounded
+    assert verdict(np.r_[1.0, 20 * np.exp(0.015 * k[1:])]) == "secular"
+
+
+@needs_numba
+@pytest.mark.parametrize("m, theta_m", [(0.0, 61.0), (3.0, 55.0)])
+def test_envelopes_converge_under_a_tighter_tolerance(m, theta_m):
+    system = SEDSAT.replace(end_mass_kg=m)
+    default = stability(system, theta_m)
+    tight = stability(system, theta_m, rtol=1e-11)
+    np.testing.assert_allclose(default.envelope, tight.envelope, rtol=0.01)
+    assert np.all(default.verdicts == tight.verdicts)
+
+
+@needs_numba
+def test_numba_and_numpy_integrators_give_the_same_envelopes():
+    system = SEDSAT.replace(end_mass_kg=3.0)
+    fast = stability(system, 57.0, orbits=4, integrator="numba")
+    plain = stability(system, 57.0, orbits=4, integrator="numpy")
+    assert (fast.integrator, plain.integrator) == ("numba", "numpy")
+    np.testing.assert_allclose(fast.envelope, plain.envelope, rtol=1e-4)
+    np.testing.assert_allclose(fast.end_states, plain.end_states, rtol=1e-4, atol=1e-7)
+
+
+def test_result_dictionary_shape():
+    r = stability(SEDSAT, 55.0, orbits=3, n_modes=2)
+    out = r.to_dict()
+    assert out["orbits"] == 3 and len(out["lambda"]) == 2
+    for key in ("envelope", "growth_per_orbit", "verdict"):
+        for direction in ("in_plane", "out_of_plane"):
+            for solution in ("initial_deviation", "initial_speed"):
+                assert len(out[key][direction][solution]) == 2
+    assert len(out["envelope"]["in_plane"]["initial_speed"][0]) == 3
+    assert out["slack"] is False
+
+
+def test_slack_tether_is_flagged():
+    """Beyond the tension limit G(ν) < 0 on the back swing: flagged, verdicts invalid."""
+    with pytest.warns(ValidityWarning, match="slack"):
+        r = stability(SEDSAT, 75.0, orbits=6, n_modes=2)
+    assert r.slack and r.valid_orbits < MIN_VALID
+    assert set(r.verdicts.ravel()) == {"invalid"}
+
+
+MIN_VALID = 4
+
+
+def test_sweep_with_an_executor_matches_serial():
+    options = dict(orbits=3, n_modes=2)
+    serial = stability_sweep(SEDSAT, [0.0, 5.0], [52.0], progress=False, **options)
+    with ThreadPoolExecutor(2) as pool:
+        parallel = stability_sweep(SEDSAT, [0.0, 5.0], [52.0], executor=pool, progress=False,
+                                   **options)
+    for a, b in zip(serial, parallel):
+        assert a.first.system.end_mass_kg == b.first.system.end_mass_kg
+        np.testing.assert_array_equal(a.envelope, b.envelope)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(orbits=0), "orbits"), (dict(orbits=2.5), "orbits"), (dict(integrator="rk4"), "integrator"),
+    (dict(rtol=0.0), "rtol"),
+])
+def test_bad_input(kwargs, match):
+    with pytest.raises(ParameterError, match=match):
+        stability(SEDSAT, 55.0, **{"n_modes": 2, **kwargs})
+
+
+def test_bad_eigenvalues_and_first_cut():
+    with pytest.raises(ParameterError, match="lambdas"):
+        integrate_time_equations(0.01, 0.0, 0.0, 1.0, [1.0, -2.0], 2)
+    with pytest.raises(ParameterError, match="theta_m_deg"):
+        stability(SEDSAT, 95.0, orbits=2)
+    with pytest.raises(ParameterError, match="n_modes"):
+        stability(SEDSAT, 55.0, orbits=2, n_modes=0)
+
+
+@pytest.mark.parametrize("integrator", ["numpy", pytest.param("numba", marks=needs_numba)])
+def test_overflow_is_an_error_not_garbage(integrator):
+    """A huge eigenvalue on a tether slack for part of each swing (θ_M = 80°, circular orbit)
+    grows past floating point: a specific error, never non-finite envelopes."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        with pytest.raises(IntegrationError, match="time equations"):
+            integrate_time_equations(0.0, 0.0, math.radians(80.0), 0.0, [1e6], 2,
+                                     integrator=integrator)
+
+
+@needs_numba
+@pytest.mark.slow
+def test_full_paper_sweep_converges_under_a_tighter_tolerance():
+    """Every entry of the paper's 55-case sweep within 1 % of a run at rtol = 1e-11."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from tether_num.paper import STABILITY_MASSES_KG, STABILITY_THETA_M_DEG
+
+    with ProcessPoolExecutor() as pool:
+        runs = [stability_sweep(SEDSAT, STABILITY_MASSES_KG, STABILITY_THETA_M_DEG,
+                                executor=pool, progress=False, rtol=rtol)
+                for rtol in (1e-10, 1e-11)]
+    for default, tight in zip(*runs):
+        np.testing.assert_allclose(default.envelope, tight.envelope, rtol=0.01)

@@ -1,0 +1,349 @@
+"""Tension along the tether (SPEC §8).
+
+The nondimensional tension F = T/(ρ n² L²) separates into a time factor G(ν), set by the libration,
+and a space factor P(σ), set by the mass geometry alone:
+
+    P(σ) = ½ (σ_eq² − σ²),    σ_eq² = σ_S² + 2 (M/ρL) σ_S = σ_B² + 2 (m/ρL) |σ_B|.
+
+σ_eq is where the tension of an infinitely long tether would vanish; P(σ_S) = (M/ρL) σ_S and
+P(σ_B) = (m/ρL) |σ_B| are the loads of the end masses, so a free end (m = 0) carries no tension.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.integrate import OdeSolution
+from scipy.optimize import brentq
+
+from .errors import IntegrationError, ParameterError
+from .injection import DEFAULT_SPAN_DEG, Libration, first_cut, integrate_libration, libration
+from .system import TetherSystem
+
+ABSCISSA_TOLERANCE = 1e-12
+"""Rounding slack, in units of L, allowed when checking that σ lies on the tether."""
+
+
+def mass_ratios(system: TetherSystem) -> tuple[float, float]:
+    """End masses in units of the tether mass.
+
+    Parameters
+    ----------
+    system : TetherSystem
+        The tethered system; its tether mass ρL must be positive.
+
+    Returns
+    -------
+    (float, float)
+        (M/ρL, m/ρL), dimensionless.
+
+    Raises
+    ------
+    ParameterError
+        If ρL = 0: the tension scale ρ n² L² and the transverse modes need a massive tether.
+    """
+    if system.tether_mass_kg <= 0:
+        raise ParameterError(
+            f"tether_mass_kg = {system.tether_mass_kg!r} is out of range: the tension distribution "
+            "and the transverse modes need a tether mass > 0 kg"
+        )
+    return system.sat_mass_kg / system.tether_mass_kg, system.end_mass_kg / system.tether_mass_kg
+
+
+def sigma_eq2(system: TetherSystem) -> float:
+    """Square of the zero-tension abscissa, σ_eq² = σ_S² + 2 (M/ρL) σ_S (units of L²).
+
+    Parameters
+    ----------
+    system : TetherSystem
+        The tethered system (ρL > 0).
+
+    Returns
+    -------
+    float
+        σ_eq², dimensionless; σ_eq ≥ |σ_B| with equality for a free end (m = 0).
+    """
+    sat_ratio, _ = mass_ratios(system)
+    return system.sigma_s**2 + 2.0 * sat_ratio * system.sigma_s
+
+
+def tether_abscissa(system: TetherSystem, sigma: ArrayLike) -> NDArray[np.float64]:
+    """Check that abscissae lie on the tether and return them as a float array.
+
+    Parameters
+    ----------
+    system : TetherSystem
+        The tethered system.
+    sigma : array_like
+        Abscissae σ from the centre of mass G toward S, units of L.
+
+    Returns
+    -------
+    ndarray
+        σ as float64, clipped to [σ_B, σ_S] where it exceeds the ends by rounding only.
+
+    Raises
+    ------
+    ParameterError
+        If some σ is not finite or lies outside [σ_B, σ_S] (beyond a 1e-12 rounding slack).
+    """
+    values = np.asarray(sigma, dtype=float)
+    low, high = system.sigma_b, system.sigma_s
+    outside = (~np.isfinite(values) | (values < low - ABSCISSA_TOLERANCE)
+               | (values > high + ABSCISSA_TOLERANCE))
+    if np.any(outside):
+        bad = float(values[outside].flat[0])
+        raise ParameterError(f"sigma = {bad!r} is out of range: allowed [sigma_B, sigma_S] = "
+                             f"[{low:.15g}, {high:.15g}]")
+    return np.clip(values, low, high)
+
+
+def tension_distribution(system: TetherSystem, sigma: ArrayLike) -> NDArray[np.float64] | float:
+    """Space factor of the tension, P(σ) = ½ (σ_eq² − σ²).
+
+    Parameters
+    ----------
+    system : TetherSystem
+        The tethered system (ρL > 0).
+    sigma : array_like
+        Abscissae σ in [σ_B, σ_S], units of L.
+
+    Returns
+    -------
+    ndarray or float
+        P(σ), dimensionless (tension in units of ρ n² L² per unit of G(ν)); a float for scalar σ.
+
+    Raises
+    ------
+    ParameterError
+        If ρL = 0 or some σ lies off the tether.
+    """
+    s = tether_abscissa(system, sigma)
+    tension = 0.5 * (sigma_eq2(system) - s**2)
+    return float(tension) if tension.ndim == 0 else tension
+
+
+# --- time factor G(ν) and loss of tension between the cuts ---------------------------------------
+
+CIRCULAR_TENSION_LIMIT_DEG = math.degrees(math.asin(math.sqrt(5.0 / 6.0)))
+"""Amplitude beyond which a TS librating in a circular orbit goes slack, arcsin √(5/6) ≈ 65.905°.
+
+With e = 0 the libration integral θ'² = 3 (sin²θ_M − sin²θ) turns G into
+G = 5/2 − 3 sin²θ_M + 2 (θ' + ½)²: its minimum, on the back swing where θ' = −½, vanishes at
+sin²θ_M = 5/6."""
+
+TIME_FACTOR_STEP_RAD = math.radians(0.25)
+"""Sampling step in ν when locating the minima of G (each then refined by a parabola)."""
+
+THETA_M_SCAN_STEP_DEG = 1.0
+"""Step of the scan in θ_M that brackets the tension limit before the root search."""
+
+THETA_M_MAX_DEG = 89.9
+"""Top of the θ_M range searched for the tension limit, degrees."""
+
+
+def time_factor(theta_rad: ArrayLike, dtheta: ArrayLike, e: float,
+                nu_rad: ArrayLike) -> NDArray[np.float64]:
+    """Time factor of the tension, G = (1 + θ')² − (1 − 3 cos²θ)/κ, κ = 1 + e cos ν.
+
+    Centrifugal minus gravity-gradient load at unit distance from G, in units of ν̇² (' = d/dν);
+    the tether is taut where G > 0.
+
+    Parameters
+    ----------
+    theta_rad, dtheta : array_like
+        Libration angle θ (rad) and rate θ' = dθ/dν.
+    e : float
+        Eccentricity of G's orbit.
+    nu_rad : array_like
+        True anomaly ν of G, rad.
+    """
+    kappa = 1.0 + e * np.cos(nu_rad)
+    return (1.0 + np.asarray(dtheta)) ** 2 - (1.0 - 3.0 * np.cos(theta_rad) ** 2) / kappa
+
+
+def libration_time_factor(lib: Libration, nu_rad: ArrayLike) -> NDArray[np.float64]:
+    """G(ν) along an integrated libration, at true anomalies ν (rad) inside its span."""
+    theta, dtheta = lib.state(nu_rad)
+    return time_factor(theta, dtheta, lib.first.e, nu_rad)
+
+
+def _time_factor_minima(solution: OdeSolution, e: float, nu0: float,
+                        nu1: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Candidates for the minimum of G on [ν0, ν1]: both ends and every interior local minimum.
+
+    G is sampled every TIME_FACTOR_STEP_RAD and each discrete minimum refined to the vertex of the
+    parabola through it and its neighbours (error O(step³)). Returns (ν, G), ν ascending.
+    """
+    nu = np.linspace(nu0, nu1, max(int(math.ceil((nu1 - nu0) / TIME_FACTOR_STEP_RAD)), 2) + 1)
+    theta, dtheta = solution(nu)
+    g = time_factor(theta, dtheta, e, nu)
+    k = 1 + np.flatnonzero((g[1:-1] <= g[:-2]) & (g[1:-1] < g[2:]))
+    left, mid, right = g[k - 1], g[k], g[k + 1]
+    curvature = left - 2.0 * mid + right
+    shift = 0.5 * (left - right) / curvature
+    nu_min = np.concatenate([[nu[0]], nu[k] + shift * (nu[1] - nu[0]), [nu[-1]]])
+    g_min = np.concatenate([[g[0]], mid - 0.25 * (left - right) * shift, [g[-1]]])
+    return nu_min, g_min
+
+
+@dataclass(frozen=True)
+class SlackCheck:
+    """Smallest tension factor G between the cuts (scalars, or arrays over ν_c).
+
+    Attributes
+    ----------
+    nu_c_rad : true anomaly of the second cut, rad.
+    min_time_factor : min of G over [ν_i, ν_c].
+    nu_min_rad : where that minimum is reached, rad.
+    """
+
+    nu_c_rad: float | NDArray[np.float64]
+    min_time_factor: float | NDArray[np.float64]
+    nu_min_rad: float | NDArray[np.float64]
+
+    @property
+    def taut(self) -> bool | NDArray[np.bool_]:
+        """True where the tether stays under tension (G > 0) all the way to the second cut."""
+        return self.min_time_factor > 0.0
+
+    def to_dict(self) -> dict:
+        """JSON-ready {nu_c_deg, min_time_factor, nu_min_deg, taut}."""
+        def out(x):
+            return np.asarray(x).tolist()
+        return {"nu_c_deg": out(np.degrees(self.nu_c_rad)),
+                "min_time_factor": out(self.min_time_factor),
+                "nu_min_deg": out(np.degrees(self.nu_min_rad)), "taut": out(self.taut)}
+
+
+def slack_check(lib: Libration, nu_c_rad: ArrayLike) -> SlackCheck:
+    """The minimum of G(ν) between the first cut (ν_i) and second cuts at ν_c (vectorised).
+
+    Parameters
+    ----------
+    lib : Libration
+        The libration after the first cut, integrated past every ν_c.
+    nu_c_rad : array_like
+        True anomalies of the second cut, rad, in (ν_i, ν_end].
+
+    Returns
+    -------
+    SlackCheck
+    """
+    nu_c = np.asarray(nu_c_rad, dtype=float)
+    g_c = libration_time_factor(lib, nu_c)
+    nu_min, g_min = _time_factor_minima(lib.solution, lib.first.e, lib.first.nu_i_rad,
+                                        lib.nu_end_rad)
+    running = np.minimum.accumulate(g_min)
+    where = nu_min[np.maximum.accumulate(np.where(g_min == running, np.arange(g_min.size), 0))]
+    j = np.searchsorted(nu_min, nu_c, side="right") - 1
+    before_cut = g_c > running[j]
+    value = np.where(before_cut, running[j], g_c)
+    nu_at = np.where(before_cut, where[j], nu_c)
+    if nu_c.ndim == 0:
+        return SlackCheck(float(nu_c), float(value), float(nu_at))
+    return SlackCheck(nu_c, value, nu_at)
+
+
+@dataclass(frozen=True)
+class TensionLimit:
+    """Largest libration amplitude θ_M before the first cut that keeps the tether taut.
+
+    Attributes
+    ----------
+    theta_m_deg : the limit, degrees (min G over the span is zero there).
+    delta_deg : libration angle at the first cut, degrees.
+    nu_end_deg : end of the checked span, true anomaly of G in degrees (None: circular orbit).
+    nu_slack_deg : true anomaly where G first touches zero at the limit, degrees.
+    end_mass_kg : end mass m, kg (None: circular orbit, independent of m).
+    """
+
+    theta_m_deg: float
+    delta_deg: float
+    nu_end_deg: float | None
+    nu_slack_deg: float
+    end_mass_kg: float | None
+
+    def to_dict(self) -> dict:
+        """JSON-ready {theta_m_deg, delta_deg, nu_end_deg, nu_slack_deg, m_kg}."""
+        return {"theta_m_deg": self.theta_m_deg, "delta_deg": self.delta_deg,
+                "nu_end_deg": self.nu_end_deg, "nu_slack_deg": self.nu_slack_deg,
+                "m_kg": self.end_mass_kg}
+
+
+def _first_zero(min_g, low_deg: float, high_deg: float) -> float:
+    """Smallest θ_M in [low, high] where ``min_g`` changes sign from + to −, by scan and Brent."""
+    grid = np.arange(low_deg, high_deg, THETA_M_SCAN_STEP_DEG)
+    previous = grid[0]
+    if min_g(previous) <= 0:
+        raise IntegrationError(f"the tether is already slack at theta_m = {previous:g} deg: no "
+                               f"tension limit in [{low_deg:g}, {high_deg:g}] deg")
+    for theta_m in np.append(grid[1:], high_deg):
+        if min_g(theta_m) <= 0:
+            return brentq(min_g, previous, theta_m, xtol=1e-10, rtol=1e-14)
+        previous = theta_m
+    raise IntegrationError(f"the tether stays taut up to theta_m = {high_deg:g} deg: no tension "
+                           f"limit in [{low_deg:g}, {high_deg:g}] deg")
+
+
+def circular_tension_limit(nu_span_rad: float = 2.0 * math.pi) -> TensionLimit:
+    """The tension limit of a TS librating in a circular orbit, found numerically.
+
+    Eq. 2 with e = 0 (the same libration as the pendulum of Eq. 1) is integrated from θ = 0,
+    θ' = √3 sin θ_M over ``nu_span_rad`` (one orbit holds a full libration period for θ_M < 80°),
+    and θ_M is solved for min G = 0. Compare :data:`CIRCULAR_TENSION_LIMIT_DEG`.
+    """
+    def swing(theta_m: float) -> OdeSolution:
+        return integrate_libration(0.0, 0.0, 0.0, math.sqrt(3.0) * math.sin(math.radians(theta_m)),
+                                   nu_span_rad)
+
+    def min_g(theta_m: float) -> float:
+        return float(np.min(_time_factor_minima(swing(theta_m), 0.0, 0.0, nu_span_rad)[1]))
+
+    theta_m = _first_zero(min_g, 1.0, 89.0)
+    nu, g = _time_factor_minima(swing(theta_m), 0.0, 0.0, nu_span_rad)
+    return TensionLimit(theta_m, 0.0, None, math.degrees(nu[np.argmin(g)]), None)
+
+
+def tension_limit(system: TetherSystem, delta_deg: float = 2.0,
+                  nu_end_deg: float = DEFAULT_SPAN_DEG) -> TensionLimit:
+    """The θ_M at which the tether first goes slack between the cuts, in G's elliptic orbit.
+
+    For each θ_M the first cut at δ sets G's orbit and the libration (Eq. 2), integrated to ν_end;
+    the limit is the smallest θ_M with min G = 0 over [ν_i, ν_end].
+
+    Parameters
+    ----------
+    system : TetherSystem
+        The tethered system (the end mass m sets OG, hence e).
+    delta_deg : float
+        Libration angle at the first cut, degrees.
+    nu_end_deg : float
+        Latest second cut considered, true anomaly of G in degrees (default 720°: two orbits).
+
+    Returns
+    -------
+    TensionLimit
+
+    Raises
+    ------
+    IntegrationError
+        If the tether is taut up to θ_M = 89.9° or slack already at θ_M = |δ|.
+    ParameterError
+        For |δ| ≥ 89.9° or ν_end before the first cut.
+    """
+    if not (math.isfinite(delta_deg) and abs(delta_deg) < THETA_M_MAX_DEG):
+        raise ParameterError(f"delta_deg = {delta_deg!r} is out of range: allowed |delta| < "
+                             f"{THETA_M_MAX_DEG:g}")
+
+    def check(theta_m: float) -> SlackCheck:
+        lib = libration(first_cut(system, theta_m, delta_deg), nu_end_deg)
+        return slack_check(lib, lib.nu_end_rad)
+
+    theta_m = _first_zero(lambda t: check(t).min_time_factor, abs(float(delta_deg)),
+                          THETA_M_MAX_DEG)
+    return TensionLimit(theta_m, float(delta_deg), float(nu_end_deg),
+                        math.degrees(check(theta_m).nu_min_rad), system.end_mass_kg)
