@@ -14,6 +14,7 @@ import math
 import sys
 import warnings
 from collections.abc import Callable
+from contextlib import nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -76,6 +77,36 @@ def system_from_args(args: argparse.Namespace, **overrides: float) -> TetherSyst
 def add_json_option(parser: argparse.ArgumentParser) -> None:
     """Add ``--json`` (print the result as JSON instead of a summary)."""
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+def add_sweep_options(parser: argparse.ArgumentParser, rows: str) -> None:
+    """Add ``--workers`` and ``--table`` for commands that run several cases."""
+    parser.add_argument("--workers", type=int, default=None, metavar="W",
+                        help="processes for several cases (default: all cores)")
+    parser.add_argument("--table", type=Path, default=None, metavar="CSV",
+                        help=f"also write the table of {rows} to this CSV file")
+
+
+def case_executor(args: argparse.Namespace, cases: int):
+    """A process pool for several cases (``--workers``), or a null context (None) for one."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    return ProcessPoolExecutor(max_workers=args.workers) if cases > 1 else nullcontext()
+
+
+def table_output(args: argparse.Namespace, header: list[str], rows: list[list]) -> str:
+    """Write the rows to ``--table`` (if given) and return them as aligned text."""
+    if args.table is not None:
+        from .paper import write_csv
+
+        write_csv(args.table, {name: [row[k] for row in rows] for k, name in enumerate(header)})
+    width = max(len(h) for h in header)
+
+    def cell(x) -> str:
+        return f"{x:>{width}.10g}" if isinstance(x, float) else f"{str(x):>{width}}"
+
+    return "\n".join(["  ".join(f"{h:>{width}}" for h in header)]
+                     + ["  ".join(cell(x) for x in row) for row in rows])
 
 
 def parse_values(text: str) -> list[float]:
@@ -245,34 +276,21 @@ def _configure_stability(p: argparse.ArgumentParser) -> None:
     p.add_argument("--modes", type=int, default=6, metavar="N", help="transverse modes (default 6)")
     p.add_argument("--integrator", choices=("auto", "numba", "numpy"), default="auto",
                    help="compiled DOP853 (numba) or solve_ivp with numpy (default auto)")
-    p.add_argument("--workers", type=int, default=None, metavar="W",
-                   help="processes for a grid of cases (default: all cores)")
-    p.add_argument("--table", type=Path, default=None, metavar="CSV",
-                   help="also write the verdict table of the cases to this CSV file")
+    add_sweep_options(p, "verdicts")
     add_system_options(p, skip=("--m",))
     add_json_option(p)
 
 
 def _run_stability(args: argparse.Namespace) -> tuple[dict, str]:
-    from concurrent.futures import ProcessPoolExecutor
-
-    from .stability import stability_table, stability_sweep
+    from .stability import stability_sweep, stability_table
 
     system = system_from_args(args)
-    options = {"orbits": args.orbits, "n_modes": args.modes, "integrator": args.integrator}
     cases = len(args.m) * len(args.theta_m)
-    if cases == 1:
-        results = stability_sweep(system, args.m, args.theta_m, progress=False, **options)
-    else:
-        with ProcessPoolExecutor(max_workers=args.workers) as pool:
-            results = stability_sweep(system, args.m, args.theta_m, executor=pool, **options)
-    header, rows = stability_table(results)
-    if args.table is not None:
-        from .paper import write_csv
-
-        write_csv(args.table, {name: [row[k] for row in rows] for k, name in enumerate(header)})
-    summary = "\n".join(["  ".join(f"{h:>14}" for h in header)]
-                        + ["  ".join(f"{str(x):>14}" for x in row) for row in rows])
+    with case_executor(args, cases) as pool:
+        results = stability_sweep(system, args.m, args.theta_m, executor=pool,
+                                  progress=cases > 1, orbits=args.orbits, n_modes=args.modes,
+                                  integrator=args.integrator)
+    summary = table_output(args, *stability_table(results))
     payload = results[0].to_dict() if cases == 1 else {"cases": [r.to_dict() for r in results]}
     return payload, summary
 
@@ -320,34 +338,20 @@ def _configure_optimize(p: argparse.ArgumentParser) -> None:
                    help="start delta of the search (fixed with --reduced), deg (default 2)")
     p.add_argument("--reduced", action="store_true",
                    help="hold theta_M and delta fixed and optimise nu_c only")
-    p.add_argument("--workers", type=int, default=None, metavar="W",
-                   help="processes for several masses (default: all cores)")
-    p.add_argument("--table", type=Path, default=None, metavar="CSV",
-                   help="also write the table of optima to this CSV file")
+    add_sweep_options(p, "optima")
     add_system_options(p, skip=("--m",))
     add_json_option(p)
 
 
 def _run_optimize(args: argparse.Namespace) -> tuple[dict, str]:
-    from concurrent.futures import ProcessPoolExecutor
-
-    from .optimize import optimize, sweep
+    from .optimize import sweep
 
     system = system_from_args(args)
-    start = (args.theta_m, args.delta)
-    if len(args.m) == 1:
-        optima = [optimize(system.replace(end_mass_kg=args.m[0]), args.orbits, start, args.reduced)]
-    else:
-        with ProcessPoolExecutor(max_workers=args.workers) as pool:
-            optima = sweep(args.m, system, args.orbits, args.reduced, start, executor=pool)
+    with case_executor(args, len(args.m)) as pool:
+        optima = sweep(args.m, system, args.orbits, args.reduced, (args.theta_m, args.delta),
+                       executor=pool, progress=len(args.m) > 1)
     rows = [[o.to_dict()[k] for k in _OPTIMUM_COLUMNS] for o in optima]
-    if args.table is not None:
-        from .paper import write_csv
-
-        write_csv(args.table, {k: [row[j] for row in rows] for j, k in enumerate(_OPTIMUM_COLUMNS)})
-    summary = "\n".join(["  ".join(f"{h:>21}" for h in _OPTIMUM_COLUMNS)]
-                        + ["  ".join(f"{x:>21.10g}" if isinstance(x, float) else f"{str(x):>21}"
-                                     for x in row) for row in rows])
+    summary = table_output(args, list(_OPTIMUM_COLUMNS), rows)
     payload = optima[0].to_dict() if len(optima) == 1 else {"optima": [o.to_dict() for o in optima]}
     return payload, summary
 
