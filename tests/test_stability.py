@@ -235,3 +235,11 @@ def test_full_paper_sweep_converges_under_a_tighter_tolerance():
                 for rtol in (1e-10, 1e-11)]
     for default, tight in zip(*runs):
         np.testing.assert_allclose(default.envelope, tight.envelope, rtol=0.01)
+
+
+def test_sweep_warns_once_for_its_slack_cases():
+    with pytest.warns(ValidityWarning, match="1 of 2 cases") as caught:
+        results = stability_sweep(SEDSAT, [0.0], [55.0, 75.0], orbits=2, n_modes=1,
+                                  progress=False)
+    assert len(caught) == 1 and "theta_M = 75" in str(caught[0].message)
+    assert [r.slack for r in results] == [False, True]

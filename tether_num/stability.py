@@ -568,12 +568,20 @@ def stability_sweep(system: TetherSystem, end_masses_kg: Sequence[float],
     Returns
     -------
     list of Stability
-        In grid order; cases where the tether went slack are flagged, not warned.
+        In grid order; cases where the tether went slack are flagged, and one ValidityWarning
+        lists them.
     """
 
     cases = [(float(m), float(t)) for m in end_masses_kg for t in theta_m_deg]
-    return parallel_map(partial(_stability_case, system, options), cases, executor=executor,
-                        progress=progress, desc="stability")
+    results = parallel_map(partial(_stability_case, system, options), cases, executor=executor,
+                           progress=progress, desc="stability")
+    slack = [f"(m = {m:g} kg, theta_M = {t:g} deg)" for (m, t), r in zip(cases, results)
+             if r.slack]
+    if slack:
+        warnings.warn(f"the tether goes slack (G <= 0) in {len(slack)} of {len(cases)} cases: "
+                      f"{', '.join(slack)}; their verdicts use the taut orbits only",
+                      ValidityWarning, stacklevel=2)
+    return results
 
 
 VERDICT_CODES = {"bounded": "b", "secular": "s", "unbounded": "U", "invalid": "x"}
