@@ -41,8 +41,8 @@ def main() -> None:
     t_fast = time.perf_counter() - start
 
     start = time.perf_counter()
-    serial = [stability(SEDSAT.replace(end_mass_kg=m), t, integrator="numba", **options)
-              for m, t in [(0.0, 55.0), (15.0, 61.0)]]
+    for m, t in [(0.0, 55.0), (15.0, 61.0)]:
+        stability(SEDSAT.replace(end_mass_kg=m), t, integrator="numba", **options)
     t_serial_case = (time.perf_counter() - start) / 2
 
     picks = [(STABILITY_MASSES_KG[k % len(STABILITY_MASSES_KG)],

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._generated.expansions import PENDULUM_RELEASE, SECOND_CUT
+from ._results import jsonable, scalar_or_array
 from .constants import R_E_KM
 from .errors import ParameterError
 from .injection import FirstCut, SecondCut, first_cut, pendulum_rate, second_cut
@@ -38,10 +39,6 @@ SECOND_CUT_ORDERS = tuple(SECOND_CUT)
 
 FIRST_CUT_KEYS = ("a_km", "e", "h_pg_km", "h_ag_km")
 SECOND_CUT_KEYS = ("a_s_km", "e_s", "h_ps_km", "h_as_km")
-
-
-def _jsonable(x: float | np.ndarray) -> float | list:
-    return x.tolist() if isinstance(x, np.ndarray) else float(x)
 
 
 @dataclass(frozen=True)
@@ -64,8 +61,8 @@ class ApproximateOrbit:
 
     def to_dict(self) -> dict:
         """JSON-ready {a_km, e, h_p_km, h_a_km, order}."""
-        return {"a_km": _jsonable(self.a_km), "e": _jsonable(self.e), "h_p_km": _jsonable(self.h_p_km),
-                "h_a_km": _jsonable(self.h_a_km), "order": self.order}
+        return {"a_km": jsonable(self.a_km), "e": jsonable(self.e), "h_p_km": jsonable(self.h_p_km),
+                "h_a_km": jsonable(self.h_a_km), "order": self.order}
 
 
 def _check_order(order: int) -> int:
@@ -80,7 +77,7 @@ def _dimensional(system: TetherSystem, expansion: tuple, order: int) -> Approxim
     a, e, dh_p, dh_a = (np.asarray(x, dtype=float) for x in expansion)
     radius = system.orbit_radius_km
     values = (radius * a, e, radius * (1.0 + dh_p) - R_E_KM, radius * (1.0 + dh_a) - R_E_KM)
-    return ApproximateOrbit(*(float(x) if x.ndim == 0 else x for x in values), order=order)
+    return ApproximateOrbit(*(scalar_or_array(x) for x in values), order=order)
 
 
 def _pendulum_release(system: TetherSystem, arm_km: float, u: float, delta_deg: float,
@@ -146,7 +143,7 @@ class ApproximateInjection:
 
     def to_dict(self) -> dict:
         """JSON-ready values, the requested ``order`` and the ``second_cut_order`` actually used."""
-        return ({key: _jsonable(value) for key, value in self.values().items()}
+        return ({key: jsonable(value) for key, value in self.values().items()}
                 | {"order": self.order, "second_cut_order": self.second.order})
 
 

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import OdeSolution, solve_ivp
 
+from ._results import jsonable, scalar_or_array
 from .constants import MU_KM3_S2, R_E_KM
 from .errors import IntegrationError, ParameterError
 from .kepler import Elements, check_above_surface, elements
@@ -37,15 +38,6 @@ LIBRATION_ATOL = 1e-12
 
 DEFAULT_SPAN_DEG = 720.0
 """Default end of the libration integration: two orbits of G (ν = 4π)."""
-
-
-def _as_output(x: np.ndarray) -> float | np.ndarray:
-    """A 0-d array as a float, anything else unchanged."""
-    return float(x) if np.ndim(x) == 0 else x
-
-
-def _jsonable(x: float | np.ndarray) -> float | list:
-    return x.tolist() if isinstance(x, np.ndarray) else float(x)
 
 
 def pendulum_rate(theta_m_deg: float, delta_deg: float) -> float:
@@ -127,13 +119,13 @@ class Orbit:
 
     def to_dict(self) -> dict:
         """JSON-ready {a_km, e, h_p_km, h_a_km}."""
-        return {"a_km": _jsonable(self.a_km), "e": _jsonable(self.e),
-                "h_p_km": _jsonable(self.h_p_km), "h_a_km": _jsonable(self.h_a_km)}
+        return {"a_km": jsonable(self.a_km), "e": jsonable(self.e),
+                "h_p_km": jsonable(self.h_p_km), "h_a_km": jsonable(self.h_a_km)}
 
 
 def _orbit(el: Elements, what: str) -> Orbit:
     check_above_surface(el, what)
-    return Orbit(a_km=_as_output(el.a), e=_as_output(el.e))
+    return Orbit(a_km=scalar_or_array(el.a), e=scalar_or_array(el.e))
 
 
 @dataclass(frozen=True)
@@ -330,7 +322,7 @@ class Libration:
                 f"nu = {np.min(nu):.6g}..{np.max(nu):.6g} rad is outside the integrated span "
                 f"[{self.first.nu_i_rad:.6g}, {self.nu_end_rad:.6g}] rad")
         y = self.solution(nu)
-        return _as_output(y[0]), _as_output(y[1])
+        return scalar_or_array(y[0]), scalar_or_array(y[1])
 
     def to_dict(self, samples: int = 721) -> dict:
         """θ (rad) and θ' sampled uniformly in ν over the integrated span."""
@@ -409,7 +401,7 @@ class SecondCut:
 
     def to_dict(self) -> dict:
         """JSON-ready {nu_c_rad, theta_c_rad, dtheta_c, a_s_km, e_s, h_ps_km, h_as_km}."""
-        return {key: _jsonable(getattr(self, key)) for key in
+        return {key: jsonable(getattr(self, key)) for key in
                 ("nu_c_rad", "theta_c_rad", "dtheta_c", "a_s_km", "e_s", "h_ps_km", "h_as_km")}
 
 
@@ -432,7 +424,7 @@ def release_satellite(first: FirstCut, nu_c_rad: float | np.ndarray, theta_c_rad
     v = np.stack([-spin * np.sin(th) + speed * e * np.sin(nu),
                   spin * np.cos(th) + speed * (1.0 + e * np.cos(nu))], axis=-1)
     orbit = _orbit(elements(r, v), "the satellite after the second cut")
-    return SecondCut(first, _as_output(nu), _as_output(th), _as_output(dth), orbit, r, v)
+    return SecondCut(first, scalar_or_array(nu), scalar_or_array(th), scalar_or_array(dth), orbit, r, v)
 
 
 def second_cut(first: FirstCut, nu_c_deg: float | np.ndarray,

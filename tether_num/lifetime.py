@@ -36,6 +36,7 @@ from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 from scipy.special import ive
 
+from ._results import jsonable, scalar_or_array
 from .atmosphere import Atmosphere, ExponentialAtmosphere, height_span, heights_in_range
 from .constants import MU_KM3_S2, OMEGA_E_RAD_S, R_E_KM, SECONDS_PER_DAY
 from .errors import IntegrationError, OrbitError, ParameterError, ValidityWarning
@@ -131,18 +132,10 @@ class Lifetime:
 
     def to_dict(self) -> dict:
         """JSON-ready {lifetime_days, a_km, e, h_p_km, h_a_km, method, valid}."""
-        out = {"lifetime_days": _jsonable(self.lifetime_days)}
+        out = {"lifetime_days": jsonable(self.lifetime_days)}
         out.update(self.orbit.to_dict())
-        out.update(method=self.method, valid=_jsonable(self.valid))
+        out.update(method=self.method, valid=jsonable(self.valid))
         return out
-
-
-def _jsonable(x) -> float | bool | list:
-    return np.asarray(x).tolist()
-
-
-def _scalar_or_array(x: np.ndarray):
-    return x.item() if x.ndim == 0 else x
 
 
 def _checked_elements(orbit: Orbit) -> tuple[np.ndarray, np.ndarray]:
@@ -221,8 +214,8 @@ def king_hele(orbit: Orbit, system: TetherSystem, atmosphere: Atmosphere | None 
     alive, valid = _validity(h_p, e, atmosphere, reentry_height_km, KING_HELE_MAX_E, warn)
     t = king_hele_s(a, e, atmosphere.density_kg_km3(h_p), atmosphere.scale_height_km(h_p), drag)
     t = np.where(alive, np.maximum(t, 0.0), 0.0)
-    return Lifetime(_scalar_or_array(t), Orbit(_scalar_or_array(a), _scalar_or_array(e)),
-                    "king-hele", _scalar_or_array(valid))
+    return Lifetime(scalar_or_array(t), Orbit(scalar_or_array(a), scalar_or_array(e)),
+                    "king-hele", scalar_or_array(valid))
 
 
 @dataclass(frozen=True)

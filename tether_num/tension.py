@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import OdeSolution
 from scipy.optimize import brentq
 
+from ._results import jsonable, scalar_or_array
 from .errors import IntegrationError, ParameterError
 from .injection import DEFAULT_SPAN_DEG, Libration, first_cut, integrate_libration, libration
 from .system import TetherSystem
@@ -123,7 +124,7 @@ def tension_distribution(system: TetherSystem, sigma: ArrayLike) -> NDArray[np.f
     """
     s = tether_abscissa(system, sigma)
     tension = 0.5 * (sigma_eq2(system) - s**2)
-    return float(tension) if tension.ndim == 0 else tension
+    return scalar_or_array(tension)
 
 
 # --- time factor G(ν) and loss of tension between the cuts ---------------------------------------
@@ -212,11 +213,9 @@ class SlackCheck:
 
     def to_dict(self) -> dict:
         """JSON-ready {nu_c_deg, min_time_factor, nu_min_deg, taut}."""
-        def out(x):
-            return np.asarray(x).tolist()
-        return {"nu_c_deg": out(np.degrees(self.nu_c_rad)),
-                "min_time_factor": out(self.min_time_factor),
-                "nu_min_deg": out(np.degrees(self.nu_min_rad)), "taut": out(self.taut)}
+        return {"nu_c_deg": jsonable(np.degrees(self.nu_c_rad)),
+                "min_time_factor": jsonable(self.min_time_factor),
+                "nu_min_deg": jsonable(np.degrees(self.nu_min_rad)), "taut": jsonable(self.taut)}
 
 
 def slack_check(lib: Libration, nu_c_rad: ArrayLike) -> SlackCheck:
@@ -243,9 +242,7 @@ def slack_check(lib: Libration, nu_c_rad: ArrayLike) -> SlackCheck:
     before_cut = g_c > running[j]
     value = np.where(before_cut, running[j], g_c)
     nu_at = np.where(before_cut, where[j], nu_c)
-    if nu_c.ndim == 0:
-        return SlackCheck(float(nu_c), float(value), float(nu_at))
-    return SlackCheck(nu_c, value, nu_at)
+    return SlackCheck(scalar_or_array(nu_c), scalar_or_array(value), scalar_or_array(nu_at))
 
 
 @dataclass(frozen=True)
