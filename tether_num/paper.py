@@ -221,11 +221,16 @@ STABILITY_ORBITS = 100
 
 @lru_cache(maxsize=1)
 def _stability_grid() -> dict:
-    """The paper's sweep (m × θ_M, 100 orbits, 6 modes, δ = 0), by (m, θ_M); computed once."""
+    """The paper's sweep (m × θ_M, 100 orbits, 6 modes, δ = 0), by (m, θ_M), on all cores like
+    the lifetime optima; computed once."""
+    from concurrent.futures import ProcessPoolExecutor
+
     from .stability import stability_sweep
 
-    results = stability_sweep(SEDSAT, STABILITY_MASSES_KG, STABILITY_THETA_M_DEG,
-                              orbits=STABILITY_ORBITS, n_modes=6, progress=False)
+    with ProcessPoolExecutor() as pool:
+        results = stability_sweep(SEDSAT, STABILITY_MASSES_KG, STABILITY_THETA_M_DEG,
+                                  executor=pool, orbits=STABILITY_ORBITS, n_modes=6,
+                                  progress=False)
     return {(r.first.system.end_mass_kg, r.first.theta_m_deg): r for r in results}
 
 
