@@ -25,8 +25,12 @@ def best_of(repeats, func):
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, default=2000, help="number of nu_c values")
-    parser.add_argument("--baseline-points", type=int, default=50,
-                        help="nu_c values timed for the per-point baseline (extrapolated)")
+    parser.add_argument(
+        "--baseline-points",
+        type=int,
+        default=50,
+        help="nu_c values timed for the per-point baseline (extrapolated)",
+    )
     args = parser.parse_args()
     nu_c = np.linspace(10.0, 720.0, args.points)
 
@@ -44,8 +48,10 @@ def main() -> None:
     gap = np.max(np.abs(cut.h_ps_km[:: args.points // args.baseline_points] - np.array(h_ps)))
     print(f"second cut at {args.points} nu_c (SEDSAT, theta_M = 60 deg, delta = 2 deg)")
     print(f"  one libration + vectorised release : {t_vec * 1e3:9.2f} ms")
-    print(f"  per-point re-integration (baseline): {t_base * 1e3:9.2f} ms "
-          f"(timed on {len(h_ps)} points, extrapolated)")
+    print(
+        f"  per-point re-integration (baseline): {t_base * 1e3:9.2f} ms "
+        f"(timed on {len(h_ps)} points, extrapolated)"
+    )
     print(f"  speed-up: {t_base / t_vec:.0f}x; largest h_ps difference {gap:.2e} km")
 
 

@@ -70,8 +70,9 @@ def bench_fig8(points, baseline_points):
         for m in FIG8_MASSES:
             system = SEDSAT.replace(end_mass_kg=m)
             first = first_cut(system, 60.0, 2.0)
-            lives.append([king_hele(second_cut(first, x).orbit, system).lifetime_days
-                          for x in subset])
+            lives.append(
+                [king_hele(second_cut(first, x).orbit, system).lifetime_days for x in subset]
+            )
         return np.array(lives)
 
     t_base, lives = timed(per_point)
@@ -80,37 +81,49 @@ def bench_fig8(points, baseline_points):
     gap = np.max(np.abs(fast / lives - 1.0))
     print(f"Fig. 8 data: {points} nu_c x {len(FIG8_MASSES)} masses (theta_M = 60, delta = 2 deg)")
     print(f"  one libration per mass, vectorised : {t_fast:8.3f} s   (target <= 2 s)")
-    print(f"  per-point re-integration, serial   : {t_base:8.3f} s   (timed on {subset.size} "
-          f"nu_c per mass, extrapolated)")
+    print(
+        f"  per-point re-integration, serial   : {t_base:8.3f} s   (timed on {subset.size} "
+        f"nu_c per mass, extrapolated)"
+    )
     print(f"  speed-up {t_base / t_fast:.0f}x; largest relative lifetime difference {gap:.1e}")
 
 
 def bench_fig45(workers, baseline_masses):
     with ProcessPoolExecutor(workers) as pool:
-        sweep([0.0], executor=pool, progress=False)          # start the workers
+        sweep([0.0], executor=pool, progress=False)  # start the workers
         t_fast, optima = timed(lambda: sweep(FIG45_MASSES, executor=pool, progress=False))
     subset = FIG45_MASSES[:: math.ceil(len(FIG45_MASSES) / baseline_masses)][:baseline_masses]
     t_base, slow = timed(lambda: [per_point_optimum(m) for m in subset])
     t_base *= len(FIG45_MASSES) / len(subset)
     by_mass = {o.system.end_mass_kg: o for o in optima}
     gap = max(abs(s.lifetime_days / by_mass[m].lifetime_days - 1.0) for m, s in zip(subset, slow))
-    print(f"Figs. 4/5: optimum (theta_M, delta, nu_c) for m = 0..40 kg "
-          f"({len(FIG45_MASSES)} masses)")
+    print(
+        f"Figs. 4/5: optimum (theta_M, delta, nu_c) for m = 0..40 kg ({len(FIG45_MASSES)} masses)"
+    )
     print(f"  batched librations, {workers} processes : {t_fast:8.2f} s   (target <= 60 s)")
-    print(f"  per-point librations, serial    : {t_base:8.2f} s   (timed on m = "
-          f"{', '.join(f'{m:g}' for m in subset)} kg, extrapolated)")
-    print(f"  speed-up {t_base / t_fast:.1f}x; largest relative difference of the optima "
-          f"{gap:.1e}; all valid: {all(o.valid for o in optima)}")
+    print(
+        f"  per-point librations, serial    : {t_base:8.2f} s   (timed on m = "
+        f"{', '.join(f'{m:g}' for m in subset)} kg, extrapolated)"
+    )
+    print(
+        f"  speed-up {t_base / t_fast:.1f}x; largest relative difference of the optima "
+        f"{gap:.1e}; all valid: {all(o.valid for o in optima)}"
+    )
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", type=int, default=2000, help="nu_c values of Fig. 8's data")
-    parser.add_argument("--baseline-points", type=int, default=40,
-                        help="nu_c values per mass timed for the Fig. 8 baseline")
+    parser.add_argument(
+        "--baseline-points",
+        type=int,
+        default=40,
+        help="nu_c values per mass timed for the Fig. 8 baseline",
+    )
     parser.add_argument("--workers", type=int, default=2, help="processes for the mass sweep")
-    parser.add_argument("--baseline-masses", type=int, default=2,
-                        help="masses timed for the optimisation baseline")
+    parser.add_argument(
+        "--baseline-masses", type=int, default=2, help="masses timed for the optimisation baseline"
+    )
     args = parser.parse_args()
     warnings.simplefilter("ignore", ValidityWarning)
     bench_fig8(args.points, args.baseline_points)

@@ -5,9 +5,15 @@ import warnings
 import numpy as np
 import pytest
 
-from tether_num.atmosphere import (KG_M3_TO_KG_KM3, Atmosphere, ExponentialAtmosphere,
-                                   IsothermalAtmosphere, MsisAtmosphere, flag_heights,
-                                   heights_in_range)
+from tether_num.atmosphere import (
+    KG_M3_TO_KG_KM3,
+    Atmosphere,
+    ExponentialAtmosphere,
+    IsothermalAtmosphere,
+    MsisAtmosphere,
+    flag_heights,
+    heights_in_range,
+)
 from tether_num.errors import ParameterError, ValidityWarning
 
 
@@ -80,10 +86,15 @@ def test_flags_and_warns_outside_the_range():
         assert flag_heights(atm, [200.0, 400.0]).all()
 
 
-@pytest.mark.parametrize("kwargs", [
-    {"temperature_K": 0.0}, {"temperature_K": math.nan}, {"h_min_km": 300.0, "h_max_km": 200.0},
-    {"h_max_km": 1400.0},
-])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"temperature_K": 0.0},
+        {"temperature_K": math.nan},
+        {"h_min_km": 300.0, "h_max_km": 200.0},
+        {"h_max_km": 1400.0},
+    ],
+)
 def test_bad_exponential_parameters(kwargs):
     with pytest.raises(ParameterError):
         ExponentialAtmosphere(**kwargs)
@@ -117,16 +128,23 @@ def test_msis_density_is_plausible_and_rises_with_solar_activity(msis):
 def test_msis_scale_height_is_the_local_density_gradient(msis):
     atm = msis[150.0]
     for h in (150.0, 300.0, 600.0):
-        assert float(atm.scale_height_km(h)) == pytest.approx(log_slope_scale_height(atm, h),
-                                                              rel=1e-4)
+        assert float(atm.scale_height_km(h)) == pytest.approx(
+            log_slope_scale_height(atm, h), rel=1e-4
+        )
     h = np.linspace(0.0, 2000.0, 401)
     assert np.all(np.isfinite(atm.density_kg_km3(h))) and np.all(atm.density_kg_km3(h) > 0)
     with pytest.warns(ValidityWarning):
         flag_heights(atm, [50.0])
 
 
-@pytest.mark.parametrize("kwargs", [{"f107_sfu": -1.0, "ap": 15.0}, {"f107_sfu": 150.0, "ap": -2.0},
-                                    {"f107_sfu": 150.0, "ap": 15.0, "h_max_km": 1500.0}])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"f107_sfu": -1.0, "ap": 15.0},
+        {"f107_sfu": 150.0, "ap": -2.0},
+        {"f107_sfu": 150.0, "ap": 15.0, "h_max_km": 1500.0},
+    ],
+)
 def test_bad_msis_parameters(kwargs):
     pytest.importorskip("pymsis")
     with pytest.raises(ParameterError):

@@ -8,8 +8,17 @@ from tether_num.cli import main
 from tether_num.injection import pendulum_rate
 
 ORBIT_KEYS = {
-    "system": {"M_kg", "m_kg", "tether_mass_kg", "L_km", "R_O_km", "OG_km", "GS_km", "epsilon",
-               "beta"},
+    "system": {
+        "M_kg",
+        "m_kg",
+        "tether_mass_kg",
+        "L_km",
+        "R_O_km",
+        "OG_km",
+        "GS_km",
+        "epsilon",
+        "beta",
+    },
     "first_cut": {"u", "a_km", "e", "nu_i_rad", "theta0_rad", "dtheta0", "h_pg_km", "h_ag_km"},
     "second_cut": {"theta_c_rad", "dtheta_c", "a_s_km", "e_s", "h_ps_km", "h_as_km"},
     "one_cut": {"a_km", "e", "h_p_km", "h_a_km"},
@@ -29,8 +38,21 @@ def test_orbit_json_has_the_documented_keys(capsys):
 
 
 def test_orbit_system_options_override_the_preset(capsys):
-    out = run_json(capsys, "orbit", "--m", "5", "--length", "10", "--theta-m", "50",
-                   "--delta", "1", "--nu-c", "500", "--json")
+    out = run_json(
+        capsys,
+        "orbit",
+        "--m",
+        "5",
+        "--length",
+        "10",
+        "--theta-m",
+        "50",
+        "--delta",
+        "1",
+        "--nu-c",
+        "500",
+        "--json",
+    )
     assert out["system"]["m_kg"] == 5.0 and out["system"]["L_km"] == 10.0
     assert out["first_cut"]["u"] == pytest.approx(pendulum_rate(50.0, 1.0))
 
@@ -41,16 +63,19 @@ def test_orbit_summary_is_readable(capsys):
     assert "perigee height" in text and "second cut" in text
 
 
-@pytest.mark.parametrize("argv, fragment", [
-    (["orbit", "--theta-m", "90"], "theta_m_deg"),
-    (["orbit", "--delta", "70"], "delta_deg"),
-    (["orbit", "--m", "-1"], "end_mass_kg"),
-    (["orbit", "--length", "0"], "length_km"),
-    (["orbit", "--length", "5000"], "length_km"),
-    (["orbit", "--nu-c", "-10"], "after the first"),
-    (["orbit", "--length", "abc"], "invalid float"),
-    (["orbit", "--bogus"], "unrecognized"),
-])
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["orbit", "--theta-m", "90"], "theta_m_deg"),
+        (["orbit", "--delta", "70"], "delta_deg"),
+        (["orbit", "--m", "-1"], "end_mass_kg"),
+        (["orbit", "--length", "0"], "length_km"),
+        (["orbit", "--length", "5000"], "length_km"),
+        (["orbit", "--nu-c", "-10"], "after the first"),
+        (["orbit", "--length", "abc"], "invalid float"),
+        (["orbit", "--bogus"], "unrecognized"),
+    ],
+)
 def test_bad_input_exits_2_with_one_line(capsys, argv, fragment):
     assert exit_status(argv) == 2
     err = capsys.readouterr().err.strip()
@@ -66,15 +91,23 @@ def exit_status(argv):
 
 
 def test_python_dash_m_entry_point():
-    proc = subprocess.run([sys.executable, "-m", "tether_num", "orbit", "--json"],
-                          capture_output=True, text=True, check=False)
+    proc = subprocess.run(
+        [sys.executable, "-m", "tether_num", "orbit", "--json"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert proc.returncode == 0, proc.stderr
     assert "second_cut" in json.loads(proc.stdout)
 
 
 def test_python_dash_m_exit_status_on_bad_input():
-    proc = subprocess.run([sys.executable, "-m", "tether_num", "orbit", "--theta-m", "-3"],
-                          capture_output=True, text=True, check=False)
+    proc = subprocess.run(
+        [sys.executable, "-m", "tether_num", "orbit", "--theta-m", "-3"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and "theta_m_deg" in proc.stderr
 
@@ -90,8 +123,19 @@ def test_reproduce_unknown_item(capsys):
 
 
 def test_stability_json(capsys):
-    out = run_json(capsys, "stability", "--m", "3", "--theta-m", "55", "--orbits", "3",
-                   "--modes", "2", "--json")
+    out = run_json(
+        capsys,
+        "stability",
+        "--m",
+        "3",
+        "--theta-m",
+        "55",
+        "--orbits",
+        "3",
+        "--modes",
+        "2",
+        "--json",
+    )
     assert out["orbits"] == 3 and len(out["lambda"]) == 2 and out["m_kg"] == 3.0
     assert set(out["verdict"]) == {"in_plane", "out_of_plane"}
     assert set(out["envelope"]["in_plane"]) == {"initial_deviation", "initial_speed"}
@@ -100,21 +144,43 @@ def test_stability_json(capsys):
 
 def test_stability_grid_writes_a_table(capsys, tmp_path):
     table = tmp_path / "grid.csv"
-    out = run_json(capsys, "stability", "--m", "0,5", "--theta-m", "52:53:1", "--orbits", "2",
-                   "--modes", "2", "--workers", "1", "--table", str(table), "--json")
+    out = run_json(
+        capsys,
+        "stability",
+        "--m",
+        "0,5",
+        "--theta-m",
+        "52:53:1",
+        "--orbits",
+        "2",
+        "--modes",
+        "2",
+        "--workers",
+        "1",
+        "--table",
+        str(table),
+        "--json",
+    )
     assert [(c["m_kg"], c["theta_m_deg"]) for c in out["cases"]] == [
-        (0.0, 52.0), (0.0, 53.0), (5.0, 52.0), (5.0, 53.0)]
+        (0.0, 52.0),
+        (0.0, 53.0),
+        (5.0, 52.0),
+        (5.0, 53.0),
+    ]
     lines = table.read_text().splitlines()
     assert lines[0].startswith("m_kg,theta_m_deg") and len(lines) == 5
 
 
-@pytest.mark.parametrize("argv, fragment", [
-    (["stability", "--orbits", "0"], "orbits"),
-    (["stability", "--modes", "0"], "n_modes"),
-    (["stability", "--theta-m", "61:51:1"], "range"),
-    (["stability", "--theta-m", "90"], "theta_m_deg"),
-    (["stability", "--m", "x"], "not a number"),
-])
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["stability", "--orbits", "0"], "orbits"),
+        (["stability", "--modes", "0"], "n_modes"),
+        (["stability", "--theta-m", "61:51:1"], "range"),
+        (["stability", "--theta-m", "90"], "theta_m_deg"),
+        (["stability", "--m", "x"], "not a number"),
+    ],
+)
 def test_stability_bad_input(capsys, argv, fragment):
     assert exit_status(argv) == 2
     err = capsys.readouterr().err.strip()
@@ -129,20 +195,24 @@ def test_eigen_json(capsys):
 
 
 def test_eigen_eigenfunctions_and_system_options(capsys):
-    out = run_json(capsys, "eigen", "--modes", "2", "--eigenfunctions", "5", "--tether-mass", "3",
-                   "--json")
+    out = run_json(
+        capsys, "eigen", "--modes", "2", "--eigenfunctions", "5", "--tether-mass", "3", "--json"
+    )
     assert out["tether_mass_kg"] == 3.0 and len(out["sigma"]) == 5
     assert len(out["psi"]) == 2 and all(row[-1] == pytest.approx(1.0) for row in out["psi"])
 
 
-@pytest.mark.parametrize("argv, fragment", [
-    (["eigen", "--modes", "0"], "n_modes"),
-    (["eigen", "--modes", "2.5"], "invalid int"),
-    (["eigen", "--method", "rayleigh"], "rayleigh"),
-    (["eigen", "--tether-mass", "0"], "tether_mass_kg"),
-    (["eigen", "--m", "-1"], "end_mass_kg"),
-    (["eigen", "--eigenfunctions", "1"], "n_points"),
-])
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["eigen", "--modes", "0"], "n_modes"),
+        (["eigen", "--modes", "2.5"], "invalid int"),
+        (["eigen", "--method", "rayleigh"], "rayleigh"),
+        (["eigen", "--tether-mass", "0"], "tether_mass_kg"),
+        (["eigen", "--m", "-1"], "end_mass_kg"),
+        (["eigen", "--eigenfunctions", "1"], "n_points"),
+    ],
+)
 def test_eigen_bad_input(capsys, argv, fragment):
     assert exit_status(argv) == 2
     err = capsys.readouterr().err.strip()

@@ -15,21 +15,36 @@ from tether_sym import codegen
 from tether_sym import injection as inj
 
 RELEASE_ARGS = (inj.EPS, inj.U, inj.DELTA.angle)
-SECOND_ARGS = (inj.EPS, inj.BETA, inj.U, inj.DELTA.angle, inj.NU_C.angle, inj.THETA_C.angle,
-               inj.DTHETA_C)
+SECOND_ARGS = (
+    inj.EPS,
+    inj.BETA,
+    inj.U,
+    inj.DELTA.angle,
+    inj.NU_C.angle,
+    inj.THETA_C.angle,
+    inj.DTHETA_C,
+)
 
 
 def random_inputs(n=64, seed=1):
     """Seeded inputs in the order of SECOND_ARGS (the release uses the 1st, 3rd and 4th)."""
     rng = np.random.default_rng(seed)
-    return (rng.uniform(1e-4, 1e-2, n), rng.uniform(0.05, 2.0, n), rng.uniform(0.0, np.sqrt(3), n),
-            rng.uniform(-1.0, 1.0, n), rng.uniform(0.0, 4 * np.pi, n), rng.uniform(-1.0, 1.0, n),
-            rng.uniform(-2.0, 2.0, n))
+    return (
+        rng.uniform(1e-4, 1e-2, n),
+        rng.uniform(0.05, 2.0, n),
+        rng.uniform(0.0, np.sqrt(3), n),
+        rng.uniform(-1.0, 1.0, n),
+        rng.uniform(0.0, 4 * np.pi, n),
+        rng.uniform(-1.0, 1.0, n),
+        rng.uniform(-2.0, 2.0, n),
+    )
 
 
 def lambdified(orbit, order, args):
-    exprs = [inj.explicit(s.truncate(order).as_expr(inj.EPS))
-             for s in (orbit.a, orbit.e, orbit.perigee_gain, orbit.apogee_gain)]
+    exprs = [
+        inj.explicit(s.truncate(order).as_expr(inj.EPS))
+        for s in (orbit.a, orbit.e, orbit.perigee_gain, orbit.apogee_gain)
+    ]
     return sp.lambdify(args, exprs, modules="numpy", cse=True)
 
 
@@ -86,11 +101,14 @@ def test_header_carries_the_body_hash():
 
 
 def test_generation_does_not_depend_on_hash_seed():
-    script = ("import sys; from tether_sym import codegen; "
-              "sys.stdout.write(codegen.generate()['expansions.py'])")
+    script = (
+        "import sys; from tether_sym import codegen; "
+        "sys.stdout.write(codegen.generate()['expansions.py'])"
+    )
     env = os.environ | {"PYTHONHASHSEED": "12345"}
-    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env,
-                          check=True)
+    proc = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, env=env, check=True
+    )
     assert proc.stdout == codegen.generate()["expansions.py"]
 
 

@@ -8,8 +8,14 @@ import pytest
 import sympy as sp
 
 from tether_num import SEDSAT, ParameterError
-from tether_num.approx import (ORDERS, SECOND_CUT_ORDERS, approximate_injection, approximate_one_cut,
-                               compare_approximations, exact_values)
+from tether_num.approx import (
+    ORDERS,
+    SECOND_CUT_ORDERS,
+    approximate_injection,
+    approximate_one_cut,
+    compare_approximations,
+    exact_values,
+)
 from tether_num.injection import first_cut, one_cut, release_satellite, second_cut
 from tether_sym import injection as inj
 from tether_sym.series import Series, compose, power, reciprocal, sqrt
@@ -24,6 +30,7 @@ def same(derived, printed):
 
 
 # --- truncated series ----------------------------------------------------------------------------
+
 
 def as_series(expr, order):
     return Series.polynomial(expr, x, order)
@@ -56,7 +63,8 @@ def test_series_keeps_only_what_is_known():
         compose([1, 1], long)
 
 
-# --- first cut: SPEC §3 -------------------------------------------------------------------------
+# --- first cut: docs/model.md §3 -------------------------------------------------------------------------
+
 
 def test_first_cut_matches_the_printed_second_order_expansion():
     g = inj.pendulum_release()
@@ -69,8 +77,12 @@ def test_first_cut_matches_the_printed_second_order_expansion():
 
 def test_first_cut_third_order():
     g = inj.pendulum_release()
-    assert same(g.a[3], 8 * c * (c**2 * (2 * u + 3) * (4 * u**2 + 18 * u + 15)
-                                 + 4 * u**3 + 16 * u**2 + 24 * u + 13))
+    assert same(
+        g.a[3],
+        8
+        * c
+        * (c**2 * (2 * u + 3) * (4 * u**2 + 18 * u + 15) + 4 * u**3 + 16 * u**2 + 24 * u + 13),
+    )
     assert g.e[3].free_symbols == {c, u, v}
 
 
@@ -92,15 +104,17 @@ def test_ideal_first_cut_is_the_14L_rule():
     assert sp.simplify(inj.at_ideal_cut(g.apogee_gain[1]) - 2 * (7 + 4 * sp.sqrt(3))) == 0
 
 
-# --- second cut: SPEC §5 ------------------------------------------------------------------------
+# --- second cut: docs/model.md §5 ------------------------------------------------------------------------
+
 
 def test_second_cut_matches_the_printed_first_order_expansion():
     s = inj.second_cut()
     th, nu, dth = inj.THETA_C, inj.NU_C, inj.DTHETA_C
     assert s.a[0] == 1 and s.e[0] == 0 and s.e[1] == inj.E_S1
     assert same(s.a[1], 4 * beta * th.cos * (2 + dth) + 4 * c * (2 + u))
-    printed = ((2 * beta * th.cos * (3 + 2 * dth) + 2 * v * nu.cos) ** 2
-               + (2 * beta * dth * th.sin - 2 * v * nu.sin) ** 2)
+    printed = (2 * beta * th.cos * (3 + 2 * dth) + 2 * v * nu.cos) ** 2 + (
+        2 * beta * dth * th.sin - 2 * v * nu.sin
+    ) ** 2
     assert same(inj.e_s1() ** 2, printed)
 
 
@@ -108,7 +122,10 @@ def test_second_cut_matches_the_printed_first_order_expansion():
 def test_ideal_second_cut(b):
     """Δh_ps = OG + (7+4√3) GS, Δh_as = (7+4√3) OG + GS for β < 1 (OG = 2ε R_O, GS = β OG)."""
     s, k = inj.second_cut(), 7 + 4 * sp.sqrt(3)
-    at = lambda expr: inj.at_ideal_cut(expr, {beta: b})
+
+    def at(expr):
+        return inj.at_ideal_cut(expr, {beta: b})
+
     assert sp.simplify(at(s.perigee_gain[1]) - 2 * (1 + k * b)) == 0
     assert sp.simplify(at(s.apogee_gain[1]) - 2 * (k + b)) == 0
 
@@ -120,22 +137,30 @@ def test_ideal_second_cut_is_circular_for_equal_arms():
 def test_second_order_of_the_second_cut_contains_both_arms():
     s = inj.second_cut()
     th, nu, dth = inj.THETA_C, inj.NU_C, inj.DTHETA_C
-    a_s2 = (4 * beta**2 * (th.cos**2 * (13 + 16 * dth + 4 * dth**2) + 2 + 2 * dth + dth**2)
-            + 8 * beta * v * (th.cos * nu.cos * (5 + 3 * dth) - th.sin * nu.sin * (1 + dth))
-            + 4 * (c**2 * (13 + 16 * u + 4 * u**2) + 2 + 2 * u + u**2))
+    a_s2 = (
+        4 * beta**2 * (th.cos**2 * (13 + 16 * dth + 4 * dth**2) + 2 + 2 * dth + dth**2)
+        + 8 * beta * v * (th.cos * nu.cos * (5 + 3 * dth) - th.sin * nu.sin * (1 + dth))
+        + 4 * (c**2 * (13 + 16 * u + 4 * u**2) + 2 + 2 * u + u**2)
+    )
     assert same(s.a[2], a_s2)
     assert same(s.a[2].xreplace({beta: 0}), inj.pendulum_release().a[2])
 
 
 # --- numeric: approximate vs exact --------------------------------------------------------------
 
+
 def cut_parameters(n=5, seed=0):
     """Seeded random cut parameters (θ_M, δ in degrees; ν_c, θ_c in rad; θ'_c)."""
     rng = np.random.default_rng(seed)
     for _ in range(n):
         theta_m = rng.uniform(20.0, 65.0)
-        yield (theta_m, rng.uniform(-0.5, 0.5) * theta_m, rng.uniform(0.5, 4 * math.pi),
-               rng.uniform(-0.8, 0.8), rng.uniform(-1.5, 1.5))
+        yield (
+            theta_m,
+            rng.uniform(-0.5, 0.5) * theta_m,
+            rng.uniform(0.5, 4 * math.pi),
+            rng.uniform(-0.8, 0.8),
+            rng.uniform(-1.5, 1.5),
+        )
 
 
 def errors_at(length_km, params, order):
@@ -170,8 +195,18 @@ def test_one_cut_is_the_release_with_the_full_length():
 def test_approximate_injection_reports_the_orders_used():
     second = second_cut(first_cut(SEDSAT, 60.0, 2.0), 540.0)
     out = approximate_injection(second, 3).to_dict()
-    assert set(out) == {"a_km", "e", "h_pg_km", "h_ag_km", "a_s_km", "e_s", "h_ps_km", "h_as_km",
-                        "order", "second_cut_order"}
+    assert set(out) == {
+        "a_km",
+        "e",
+        "h_pg_km",
+        "h_ag_km",
+        "a_s_km",
+        "e_s",
+        "h_ps_km",
+        "h_as_km",
+        "order",
+        "second_cut_order",
+    }
     assert out["order"] == 3 and out["second_cut_order"] == 2
     exact = exact_values(second)
     assert all(abs(out[k] - exact[k]) < 0.2 for k in ("h_pg_km", "h_ag_km", "h_ps_km", "h_as_km"))
@@ -199,6 +234,7 @@ def test_compare_approximations_over_a_small_sweep():
 
 # --- command line and paper table ---------------------------------------------------------------
 
+
 def test_orbit_json_has_the_approx_block(capsys):
     import json
 
@@ -223,5 +259,11 @@ def test_expansions_table(tmp_path):
     second = second_cut(first_cut(SEDSAT, 60.0, 2.0), 540.0)
     assert float(rows[("second cut", "h_as")]["exact"]) == pytest.approx(second.h_as_km, rel=1e-12)
     assert rows[("second cut", "e_s")]["order 3"] == "n/a"
-    assert float(rows[("first cut", "h_ag")]["order 3"]) == pytest.approx(second.first.h_ag_km, abs=0.01)
-    assert (tmp_path / "expansions.md").read_text().startswith("| stage | quantity | exact | order 1 |")
+    assert float(rows[("first cut", "h_ag")]["order 3"]) == pytest.approx(
+        second.first.h_ag_km, abs=0.01
+    )
+    assert (
+        (tmp_path / "expansions.md")
+        .read_text()
+        .startswith("| stage | quantity | exact | order 1 |")
+    )

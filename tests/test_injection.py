@@ -9,8 +9,15 @@ from scipy.integrate import solve_ivp
 from tether_num import SEDSAT, ParameterError, TetherSystem
 from tether_num.constants import MU_KM3_S2, R_E_KM
 from tether_num.injection import (
-    FOURTEEN_L, first_cut, ideal_cut, integrate_libration, libration, one_cut, pendulum_rate,
-    release_satellite, second_cut,
+    FOURTEEN_L,
+    first_cut,
+    ideal_cut,
+    integrate_libration,
+    libration,
+    one_cut,
+    pendulum_rate,
+    release_satellite,
+    second_cut,
 )
 
 # --- the 14L rule ---------------------------------------------------------------------------------
@@ -49,8 +56,10 @@ def test_ideal_cut_matches_the_rule_to_first_order():
 def test_ideal_cut_with_equal_end_masses_is_nearly_circular():
     """β = 1 (m = M): both cuts add the same gain, e_s1 = 0 and e_s is O(ε²): halving the
     tether quarters it, while G's eccentricity only halves."""
-    ideal = [ideal_cut(SEDSAT.replace(end_mass_kg=SEDSAT.sat_mass_kg, length_km=length))
-             for length in (2.0, 1.0)]
+    ideal = [
+        ideal_cut(SEDSAT.replace(end_mass_kg=SEDSAT.sat_mass_kg, length_km=length))
+        for length in (2.0, 1.0)
+    ]
     assert ideal[0].second.e_s / ideal[1].second.e_s == pytest.approx(4.0, rel=0.01)
     assert ideal[0].first.e / ideal[1].first.e == pytest.approx(2.0, rel=0.01)
     assert ideal[1].second.e_s < 1e-2 * ideal[1].first.e
@@ -68,8 +77,12 @@ def test_one_cut_is_the_first_cut_with_og_equal_to_l():
 
 # --- momentum at the cuts -------------------------------------------------------------------------
 
-systems = st.builds(TetherSystem, end_mass_kg=st.floats(0.0, 40.0),
-                    tether_mass_kg=st.floats(0.5, 20.0), length_km=st.floats(1.0, 100.0))
+systems = st.builds(
+    TetherSystem,
+    end_mass_kg=st.floats(0.0, 40.0),
+    tether_mass_kg=st.floats(0.5, 20.0),
+    length_km=st.floats(1.0, 100.0),
+)
 
 
 @settings(max_examples=40, deadline=None)
@@ -87,14 +100,21 @@ def test_first_cut_momentum(system, theta_m, frac):
 
     nodes, weights = np.polynomial.legendre.leggauss(4)
     tether = sum(wt * velocity(0.5 * L * (1 + x)) for x, wt in zip(nodes, weights)) / 2
-    momentum = (system.sat_mass_kg * velocity(L) + system.end_mass_kg * velocity(0.0)
-                + system.tether_mass_kg * tether)
+    momentum = (
+        system.sat_mass_kg * velocity(L)
+        + system.end_mass_kg * velocity(0.0)
+        + system.tether_mass_kg * tether
+    )
     np.testing.assert_allclose(momentum / system.total_mass_kg, first.v_km_s, rtol=1e-13)
 
 
 @settings(max_examples=40, deadline=None)
-@given(system=systems, nu_c=st.floats(0.1, 12.0), theta_c=st.floats(-1.5, 1.5),
-       dtheta_c=st.floats(-2.0, 2.0))
+@given(
+    system=systems,
+    nu_c=st.floats(0.1, 12.0),
+    theta_c=st.floats(-1.5, 1.5),
+    dtheta_c=st.floats(-2.0, 2.0),
+)
 def test_second_cut_momentum(system, nu_c, theta_c, dtheta_c):
     """At the second cut, M v_S + (tether + B momentum) = m_T v_G, and positions likewise."""
     first = first_cut(system, 60.0, 2.0)
@@ -147,19 +167,33 @@ def test_libration_in_true_anomaly_matches_a_time_domain_dumbbell():
         x, yy, vx, vy, psi, dpsi = y
         r = math.hypot(x, yy)
         f = math.atan2(yy, x)
-        return [vx, vy, -mu * x / r**3, -mu * yy / r**3, dpsi,
-                -1.5 * mu / r**3 * math.sin(2 * (psi - f))]
+        return [
+            vx,
+            vy,
+            -mu * x / r**3,
+            -mu * yy / r**3,
+            dpsi,
+            -1.5 * mu / r**3 * math.sin(2 * (psi - f)),
+        ]
 
     period = 2 * math.pi / first.orbit.mean_motion_rad_s
-    sol = solve_ivp(rhs, (0, 1.3 * period), [*r0, *v0, psi0, psi_dot0], method="DOP853",
-                    rtol=1e-12, atol=1e-12, dense_output=True)
+    sol = solve_ivp(
+        rhs,
+        (0, 1.3 * period),
+        [*r0, *v0, psi0, psi_dot0],
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-12,
+        dense_output=True,
+    )
     t = np.linspace(0.1 * period, 1.3 * period, 9)
     x, yy, vx, vy, psi, dpsi = sol.sol(t)
     f = np.unwrap(np.arctan2(yy, x))
     nu = first.nu_i_rad + (f - f0)
     theta, dtheta = lib.state(nu)
-    np.testing.assert_allclose(np.remainder(psi - f - theta + math.pi, 2 * math.pi) - math.pi, 0,
-                               atol=1e-8)
+    np.testing.assert_allclose(
+        np.remainder(psi - f - theta + math.pi, 2 * math.pi) - math.pi, 0, atol=1e-8
+    )
     f_dot = (x * vy - yy * vx) / (x**2 + yy**2)
     np.testing.assert_allclose(dpsi / f_dot - 1, dtheta, atol=1e-8)
 
@@ -195,10 +229,17 @@ def test_heights_are_above_the_earth_radius():
 
 # --- bad input ------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("theta_m, delta, match", [
-    (90.0, 0.0, "theta_m_deg"), (-1.0, 0.0, "theta_m_deg"), (30.0, 31.0, "delta_deg"),
-    (30.0, -31.0, "delta_deg"), (float("nan"), 0.0, "theta_m_deg"),
-])
+
+@pytest.mark.parametrize(
+    "theta_m, delta, match",
+    [
+        (90.0, 0.0, "theta_m_deg"),
+        (-1.0, 0.0, "theta_m_deg"),
+        (30.0, 31.0, "delta_deg"),
+        (30.0, -31.0, "delta_deg"),
+        (float("nan"), 0.0, "theta_m_deg"),
+    ],
+)
 def test_bad_first_cut_parameters(theta_m, delta, match):
     with pytest.raises(ParameterError, match=match):
         first_cut(SEDSAT, theta_m, delta)

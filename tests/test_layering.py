@@ -19,7 +19,9 @@ def test_importing_every_numeric_module_leaves_sympy_unloaded():
         "        importlib.import_module(m.name)\n"
         f"print(sorted(n for n in sys.modules if n.split('.')[0] in {FORBIDDEN!r}))\n"
     )
-    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
+    proc = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, check=True
+    )
     assert proc.stdout.strip() == "[]", proc.stdout
 
 

@@ -11,11 +11,19 @@ from tether_num.atmosphere import ExponentialAtmosphere, IsothermalAtmosphere
 from tether_num.constants import MU_KM3_S2, OMEGA_E_RAD_S, R_E_KM
 from tether_num.errors import OrbitError, ParameterError, ValidityWarning
 from tether_num.injection import Orbit, first_cut, ideal_cut, one_cut, second_cut
-from tether_num.lifetime import (KING_HELE_MAX_E, decay, drag_parameter_km2_kg,
-                                 injection_lifetimes, king_hele, king_hele_s, lifetime)
+from tether_num.lifetime import (
+    KING_HELE_MAX_E,
+    decay,
+    drag_parameter_km2_kg,
+    injection_lifetimes,
+    king_hele,
+    king_hele_s,
+    lifetime,
+)
 
-ISOTHERMAL = IsothermalAtmosphere(density_kg_km3=0.004, reference_height_km=350.0,
-                                  scale_height_km=40.0)
+ISOTHERMAL = IsothermalAtmosphere(
+    density_kg_km3=0.004, reference_height_km=350.0, scale_height_km=40.0
+)
 
 
 def orbit_with_perigee(h_p_km, e):
@@ -25,7 +33,8 @@ def orbit_with_perigee(h_p_km, e):
 def drag_of(a_km, system=SEDSAT):
     n = math.sqrt(MU_KM3_S2 / a_km**3)
     return (1.0 - math.cos(math.radians(system.inclination_deg)) * OMEGA_E_RAD_S / n) ** 2 / (
-        system.ballistic_kg_m2 * 1e6)
+        system.ballistic_kg_m2 * 1e6
+    )
 
 
 def test_drag_parameter_has_the_rotation_factor_and_km2_per_kg():
@@ -74,7 +83,7 @@ def test_eq3_is_finite_on_a_dense_z_range():
 
 
 def test_eq3_breakdown_far_beyond_its_range_is_clipped_not_negative():
-    orbit = orbit_with_perigee(300.0, 0.25)   # 9ez/40 > 1 with the model's H
+    orbit = orbit_with_perigee(300.0, 0.25)  # 9ez/40 > 1 with the model's H
     with pytest.warns(ValidityWarning):
         life = king_hele(orbit, SEDSAT)
     assert life.lifetime_s == 0.0 and not life.valid
@@ -130,7 +139,7 @@ def test_at_fixed_a_the_circular_orbit_lives_longest_with_the_density_scale_heig
 
 
 def test_with_h_t_as_scale_height_the_circular_orbit_would_not_be_best():
-    """SPEC §6: the distinction matters — with H_T, a slightly eccentric orbit outlives e = 0."""
+    """docs/model.md §6: the distinction matters — with H_T, a slightly eccentric orbit outlives e = 0."""
 
     class WrongScaleHeight(ExponentialAtmosphere):
         def scale_height_km(self, h_km):
@@ -189,8 +198,16 @@ def test_eccentricity_beyond_king_hele_is_flagged():
     assert not life.valid and life.lifetime_s > 0
 
 
-@pytest.mark.parametrize("orbit", [Orbit(8000.0, 1.0), Orbit(8000.0, 1.5), Orbit(8000.0, -0.1),
-                                   Orbit(6500.0, 0.1), Orbit(math.nan, 0.0)])
+@pytest.mark.parametrize(
+    "orbit",
+    [
+        Orbit(8000.0, 1.0),
+        Orbit(8000.0, 1.5),
+        Orbit(8000.0, -0.1),
+        Orbit(6500.0, 0.1),
+        Orbit(math.nan, 0.0),
+    ],
+)
 def test_bad_orbits(orbit):
     for method in ("king-hele", "numerical"):
         with pytest.raises(OrbitError):
@@ -225,13 +242,20 @@ def test_injection_lifetimes():
     first = first_cut(SEDSAT, 60.0, 2.0)
     lives = injection_lifetimes(second_cut(first, 559.0), one_cut(SEDSAT, 60.0, 2.0))
     out = lives.to_dict()
-    assert set(out) == {"two_cut_days", "one_cut_days", "g_orbit_days", "ideal_days", "method",
-                        "valid"}
+    assert set(out) == {
+        "two_cut_days",
+        "one_cut_days",
+        "g_orbit_days",
+        "ideal_days",
+        "method",
+        "valid",
+    }
     assert out["g_orbit_days"] == pytest.approx(king_hele(first.orbit, SEDSAT).lifetime_days)
     # near the second apogee the second cut raises the perigee: the ideal bounds the two cuts,
     # which outlive the one-cut baseline, which outlives G's own orbit
     assert out["ideal_days"] > out["two_cut_days"] > out["one_cut_days"] > out["g_orbit_days"]
-    numerical = injection_lifetimes(second_cut(first, 559.0), one_cut(SEDSAT, 60.0, 2.0),
-                                    method="numerical")
+    numerical = injection_lifetimes(
+        second_cut(first, 559.0), one_cut(SEDSAT, 60.0, 2.0), method="numerical"
+    )
     assert numerical.method == "numerical"
     assert numerical.two_cut.lifetime_s == pytest.approx(lives.two_cut.lifetime_s, rel=0.05)

@@ -3,7 +3,7 @@
 import json
 import subprocess
 import sys
-from functools import lru_cache
+from functools import cache
 
 import mpmath
 import numpy as np
@@ -13,14 +13,21 @@ from hypothesis import strategies as st
 
 import tether_num.modes as modes
 from tether_num import SEDSAT, IntegrationError, ParameterError, TetherSystem
-from tether_num.modes import (METHODS, convergence_factor, eigenfunctions, eigenvalues,
-                              gram_matrix, legendre_eigenvalues, spectral_eigenvalues)
+from tether_num.modes import (
+    METHODS,
+    convergence_factor,
+    eigenfunctions,
+    eigenvalues,
+    gram_matrix,
+    legendre_eigenvalues,
+    spectral_eigenvalues,
+)
 
 END_MASSES_KG = (0.0, 1e-3, 3.0, 15.0, 40.0)
 N_MODES = 6
 
 
-@lru_cache(maxsize=None)
+@cache
 def lambdas(m_kg: float, method: str) -> np.ndarray:
     return np.array(eigenvalues(SEDSAT.replace(end_mass_kg=m_kg), N_MODES, method).lambdas)
 
@@ -30,6 +37,7 @@ def relative(a, b):
 
 
 # --- agreement and exact values ------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("m_kg", END_MASSES_KG)
 @pytest.mark.parametrize("method", ["spectral", "shooting"])
@@ -68,6 +76,7 @@ def test_more_digits_on_request():
 
 # --- limits --------------------------------------------------------------------------------------
 
+
 def test_heavy_satellite_free_end_tends_to_legendre_polynomials():
     """M/ρL → ∞, m = 0: σ_S → 0, σ_eq → 1, so x runs over [−1, 0]; Ψ = P_n(−x) bounded at B, and
     Ψ'' = 0 at x = 0 picks odd n: λ = n(n+1)/2 = 1, 6, 15, 28, 45, 66. The error is O(ρL/M)."""
@@ -83,7 +92,7 @@ def test_heavy_satellite_free_end_tends_to_legendre_polynomials():
         errors.append(relative(exact, limit))
     errors = np.array(errors)
     assert errors[-1] < 1e-3
-    assert np.allclose(errors[1:] / errors[:-1], 0.1, rtol=0.2)     # first order in ρL/M
+    assert np.allclose(errors[1:] / errors[:-1], 0.1, rtol=0.2)  # first order in ρL/M
 
 
 def test_heavy_ends_tend_to_a_taut_string():
@@ -107,27 +116,31 @@ def test_heavy_ends_tend_to_a_taut_string():
         deviations.append(np.max(np.abs(exact[1:] - string)))
     deviations = np.array(deviations)
     assert deviations[-1] < 1e-3
-    assert np.allclose(deviations[1:] / deviations[:-1], 0.1, rtol=0.2)   # the remainder is O(1/K)
+    assert np.allclose(deviations[1:] / deviations[:-1], 0.1, rtol=0.2)  # the remainder is O(1/K)
 
 
 def test_nearly_free_end_tends_to_the_free_end():
     """m → 0 is continuous (no jump from the end-mass to the boundedness condition): O(m)."""
     free = lambdas(0.0, "legendre")
-    gaps = [relative(eigenvalues(SEDSAT.replace(end_mass_kg=m), N_MODES, "shooting").lambdas, free)
-            for m in (1e-4, 1e-6, 1e-8)]
+    gaps = [
+        relative(eigenvalues(SEDSAT.replace(end_mass_kg=m), N_MODES, "shooting").lambdas, free)
+        for m in (1e-4, 1e-6, 1e-8)
+    ]
     assert gaps[-1] < 1e-9
     assert np.allclose(np.array(gaps[:-1]) / np.array(gaps[1:]), 100.0, rtol=0.1)
 
 
 # --- spectral convergence ------------------------------------------------------------------------
 
+
 def test_spectral_converges_at_the_predicted_geometric_rate():
     """With m = 0.1 kg the singular point −σ_eq lies just off B: the rate is slow enough to see."""
     system = SEDSAT.replace(end_mass_kg=0.1)
     exact = np.array([float(v) for v in legendre_eigenvalues(system, N_MODES)])
     degrees = np.arange(20, 45, 4)
-    errors = np.array([relative(spectral_eigenvalues(system, N_MODES, int(n)), exact)
-                       for n in degrees])
+    errors = np.array(
+        [relative(spectral_eigenvalues(system, N_MODES, int(n)), exact) for n in degrees]
+    )
     assert np.all(np.diff(errors) < 0)
     observed = np.exp(np.polyfit(degrees, np.log(errors), 1)[0])
     assert observed == pytest.approx(convergence_factor(system), rel=0.15)
@@ -145,17 +158,19 @@ def test_spectral_ritz_values_converge_from_above(m_kg, degrees):
 
 # --- eigenfunctions ------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("m_kg", [0.0, 3.0, 40.0])
 def test_eigenfunctions_agree_between_methods(m_kg):
     system = SEDSAT.replace(end_mass_kg=m_kg)
     sigma = np.linspace(system.sigma_b, system.sigma_s, 15)
-    shapes = {method: eigenfunctions(system, N_MODES, method, sigma=sigma).psi
-              for method in METHODS}
+    shapes = {
+        method: eigenfunctions(system, N_MODES, method, sigma=sigma).psi for method in METHODS
+    }
     scale = np.max(np.abs(shapes["legendre"]), axis=1, keepdims=True)
     for method in ("spectral", "shooting"):
         assert np.max(np.abs(shapes[method] - shapes["legendre"]) / scale) <= 1e-9
     for shape in shapes.values():
-        assert np.allclose(shape[:, -1], 1.0, rtol=0, atol=1e-12)       # Ψ(σ_S) = 1
+        assert np.allclose(shape[:, -1], 1.0, rtol=0, atol=1e-12)  # Ψ(σ_S) = 1
 
 
 @pytest.mark.parametrize("m_kg", [0.0, 15.0])
@@ -167,12 +182,19 @@ def test_mode_i_has_i_nodes(m_kg, method):
     assert nodes.tolist() == list(range(1, N_MODES + 1))
 
 
-@pytest.mark.parametrize("method, m_kg, n_quad, tol", [
-    ("spectral", 0.0, 64, 1e-12), ("spectral", 15.0, 64, 1e-12),
-    ("shooting", 0.0, 64, 1e-10), ("shooting", 3.0, 64, 1e-10), ("shooting", 40.0, 64, 1e-10),
-    ("shooting", 1e-3, 400, 1e-10),         # Ψ has a thin layer at a nearly free end
-    ("legendre", 0.0, 48, 1e-10), ("legendre", 15.0, 32, 1e-10),
-])
+@pytest.mark.parametrize(
+    "method, m_kg, n_quad, tol",
+    [
+        ("spectral", 0.0, 64, 1e-12),
+        ("spectral", 15.0, 64, 1e-12),
+        ("shooting", 0.0, 64, 1e-10),
+        ("shooting", 3.0, 64, 1e-10),
+        ("shooting", 40.0, 64, 1e-10),
+        ("shooting", 1e-3, 400, 1e-10),  # Ψ has a thin layer at a nearly free end
+        ("legendre", 0.0, 48, 1e-10),
+        ("legendre", 15.0, 32, 1e-10),
+    ],
+)
 def test_modes_are_orthogonal_with_the_end_masses(method, m_kg, n_quad, tol):
     gram = gram_matrix(SEDSAT.replace(end_mass_kg=m_kg), N_MODES, method, n_quad=n_quad)
     norm = np.sqrt(np.diag(gram))
@@ -189,6 +211,7 @@ def test_orthogonality_needs_the_end_masses():
 
 
 # --- robustness ----------------------------------------------------------------------------------
+
 
 @settings(max_examples=15, deadline=None)
 @given(st.floats(1e-3, 1e3), st.one_of(st.just(0.0), st.floats(1e-12, 1e3)), st.floats(0.1, 100.0))
@@ -217,6 +240,7 @@ def test_import_does_not_pull_in_sympy():
 
 # --- bad input -----------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("n_modes", [0, -2, 2.5, True, "3", None])
 def test_bad_mode_count(n_modes):
     with pytest.raises(ParameterError, match=r"n_modes = .* allowed integers >= 1"):
@@ -234,21 +258,27 @@ def test_massless_tether(method):
         eigenvalues(SEDSAT.replace(tether_mass_kg=0.0), 3, method)
 
 
-@pytest.mark.parametrize("masses, fragment", [
-    ({"sat_mass_kg": 1e-9}, r"sat_mass_kg/tether_mass_kg = .* allow \[1e-06, 1e\+06\]"),
-    ({"tether_mass_kg": 1e-9}, r"sat_mass_kg/tether_mass_kg = .* allow \[1e-06, 1e\+06\]"),
-    ({"end_mass_kg": 1e9}, r"end_mass_kg/tether_mass_kg = .* allow \[0, 1e\+06\]"),
-])
+@pytest.mark.parametrize(
+    "masses, fragment",
+    [
+        ({"sat_mass_kg": 1e-9}, r"sat_mass_kg/tether_mass_kg = .* allow \[1e-06, 1e\+06\]"),
+        ({"tether_mass_kg": 1e-9}, r"sat_mass_kg/tether_mass_kg = .* allow \[1e-06, 1e\+06\]"),
+        ({"end_mass_kg": 1e9}, r"end_mass_kg/tether_mass_kg = .* allow \[0, 1e\+06\]"),
+    ],
+)
 def test_mass_ratios_beyond_the_checked_range(masses, fragment):
     with pytest.raises(ParameterError, match=fragment):
         eigenvalues(TetherSystem(**masses), 3, "shooting")
 
 
-@pytest.mark.parametrize("options, fragment", [
-    ({"method": "spectral", "degree": 3}, r"degree = 3 .* >= 4"),
-    ({"method": "shooting", "rtol": 1e-3}, r"rtol = 0.001 .* \[1e-13, 1e-6\]"),
-    ({"method": "legendre", "digits": 8}, r"digits = 8 .* \[15, 1000\]"),
-])
+@pytest.mark.parametrize(
+    "options, fragment",
+    [
+        ({"method": "spectral", "degree": 3}, r"degree = 3 .* >= 4"),
+        ({"method": "shooting", "rtol": 1e-3}, r"rtol = 0.001 .* \[1e-13, 1e-6\]"),
+        ({"method": "legendre", "digits": 8}, r"digits = 8 .* \[15, 1000\]"),
+    ],
+)
 def test_bad_solver_options(options, fragment):
     with pytest.raises(ParameterError, match=fragment):
         eigenvalues(SEDSAT, 4, **options)

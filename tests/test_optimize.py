@@ -33,8 +33,7 @@ def test_batched_librations_match_separate_integrations():
     for (theta_m, delta), member in zip(angles, batch):
         alone = libration(first_cut(SEDSAT, theta_m, delta), 700.0)
         nu = np.linspace(alone.first.nu_i_rad, alone.nu_end_rad, 97)
-        np.testing.assert_allclose(np.array(member.state(nu)), np.array(alone.state(nu)),
-                                   atol=1e-9)
+        np.testing.assert_allclose(np.array(member.state(nu)), np.array(alone.state(nu)), atol=1e-9)
 
 
 def test_apogee_windows():
@@ -91,11 +90,20 @@ def test_optimum_is_independent_of_the_start(full_optimum):
 
 def test_optimum_values_are_consistent(full_optimum):
     out = full_optimum.to_dict()
-    for key in ("theta_m_deg", "delta_deg", "nu_c_deg", "lifetime_days", "one_cut_lifetime_days",
-                "ideal_lifetime_days", "h_ps_km", "h_as_km"):
+    for key in (
+        "theta_m_deg",
+        "delta_deg",
+        "nu_c_deg",
+        "lifetime_days",
+        "one_cut_lifetime_days",
+        "ideal_lifetime_days",
+        "h_ps_km",
+        "h_as_km",
+    ):
         assert isinstance(out[key], float) and math.isfinite(out[key])
     assert out["lifetime_days"] == pytest.approx(
-        king_hele(full_optimum.second.orbit, M5).lifetime_days, rel=1e-12)
+        king_hele(full_optimum.second.orbit, M5).lifetime_days, rel=1e-12
+    )
     assert out["one_cut_lifetime_days"] < out["lifetime_days"] < out["ideal_lifetime_days"]
 
 
@@ -109,10 +117,15 @@ def test_start_above_the_tension_limit_is_refused():
         optimize(SEDSAT, start_deg=(70.0, 2.0))
 
 
-@pytest.mark.parametrize("kwargs, fragment", [
-    ({"orbits": 0}, "orbits"), ({"orbits": 1.5}, "orbits"),
-    ({"start_deg": (60.0, 40.0)}, "delta"), ({"start_deg": (20.0, 2.0)}, "theta_m"),
-])
+@pytest.mark.parametrize(
+    "kwargs, fragment",
+    [
+        ({"orbits": 0}, "orbits"),
+        ({"orbits": 1.5}, "orbits"),
+        ({"start_deg": (60.0, 40.0)}, "delta"),
+        ({"start_deg": (20.0, 2.0)}, "theta_m"),
+    ],
+)
 def test_bad_optimizer_input(kwargs, fragment):
     with pytest.raises(ParameterError, match=fragment):
         optimize(SEDSAT, **kwargs)
@@ -130,8 +143,9 @@ def test_sweep_on_an_executor_matches_serial_calls():
 
 def test_parallel_map_keeps_the_order_and_raises():
     with ThreadPoolExecutor(3) as pool:
-        assert parallel_map(lambda x: x * x, range(20), pool, progress=False) == \
-            [x * x for x in range(20)]
+        assert parallel_map(lambda x: x * x, range(20), pool, progress=False) == [
+            x * x for x in range(20)
+        ]
 
     def fail(x):
         raise ValueError(f"bad {x}")
@@ -143,15 +157,37 @@ def test_parallel_map_keeps_the_order_and_raises():
 def test_cli_optimize_json(capsys):
     assert main(["optimize", "--m", "5", "--reduced", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert {"theta_m_deg", "delta_deg", "nu_c_deg", "lifetime_days", "one_cut_lifetime_days",
-            "ideal_lifetime_days", "h_ps_km", "h_as_km"} <= set(out)
+    assert {
+        "theta_m_deg",
+        "delta_deg",
+        "nu_c_deg",
+        "lifetime_days",
+        "one_cut_lifetime_days",
+        "ideal_lifetime_days",
+        "h_ps_km",
+        "h_as_km",
+    } <= set(out)
     assert out["theta_m_deg"] == 60.0 and out["delta_deg"] == 2.0
 
 
 def test_cli_optimize_sweep_writes_a_table(tmp_path, capsys):
     table = tmp_path / "optima.csv"
-    assert main(["optimize", "--m", "0:2:2", "--reduced", "--workers", "1", "--table", str(table),
-                 "--json"]) == 0
+    assert (
+        main(
+            [
+                "optimize",
+                "--m",
+                "0:2:2",
+                "--reduced",
+                "--workers",
+                "1",
+                "--table",
+                str(table),
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert [o["m_kg"] for o in out["optima"]] == [0.0, 2.0]
     lines = table.read_text().splitlines()
@@ -161,8 +197,14 @@ def test_cli_optimize_sweep_writes_a_table(tmp_path, capsys):
 def test_cli_orbit_lifetime_block(capsys):
     assert main(["orbit", "--nu-c", "559", "--lifetime", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)["lifetime"]
-    assert set(out) == {"two_cut_days", "one_cut_days", "g_orbit_days", "ideal_days", "method",
-                        "valid"}
+    assert set(out) == {
+        "two_cut_days",
+        "one_cut_days",
+        "g_orbit_days",
+        "ideal_days",
+        "method",
+        "valid",
+    }
     assert out["method"] == "king-hele" and out["valid"] is True
 
 

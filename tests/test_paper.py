@@ -22,9 +22,12 @@ def test_fig3_files_and_data(tmp_path):
     assert header == ["nu_deg", "theta_deg", "dtheta"]
     data = np.array(rows, dtype=float)
     assert data[-1, 0] == 720.0
+
     # the paper's observation: at the first apogee (ν = π) the TS swings backward, θ' < 0,
     # and near the second (ν = 3π) θ' is positive
-    near = lambda deg: data[np.argmin(np.abs(data[:, 0] - deg))]
+    def near(deg):
+        return data[np.argmin(np.abs(data[:, 0] - deg))]
+
     assert near(180.0)[2] < 0 < near(540.0)[2]
 
 
@@ -50,8 +53,15 @@ def test_eigenmode_items(tmp_path):
 
     written = reproduce(tmp_path, ["fig9", "fig10", "fig11", "table1"], progress=False)
     assert {p.name for paths in written.values() for p in paths} == {
-        "fig9.png", "fig9.csv", "fig10.png", "fig10.csv", "fig11.png", "fig11.csv",
-        "table1.csv", "table1.md"}
+        "fig9.png",
+        "fig9.csv",
+        "fig10.png",
+        "fig10.csv",
+        "fig11.png",
+        "fig11.csv",
+        "table1.csv",
+        "table1.md",
+    }
     header, rows = read_csv(tmp_path / "table1.csv")
     assert header == ["m_kg", "lambda_2", "lambda_3", "lambda_4", "lambda_5", "lambda_6"]
     table = np.array(rows, dtype=float)
@@ -61,7 +71,7 @@ def test_eigenmode_items(tmp_path):
         assert np.allclose(lams, shooting, rtol=1e-9, atol=0)
     header, rows = read_csv(tmp_path / "fig10.csv")
     curves = np.array(rows, dtype=float)
-    assert np.allclose(curves[:, 1], 1.0, atol=1e-12)                  # λ_1 = 1 for every m
-    assert np.all(np.diff(curves[:, 2:], axis=0) > 0)                  # λ_2..6 grow with m
+    assert np.allclose(curves[:, 1], 1.0, atol=1e-12)  # λ_1 = 1 for every m
+    assert np.all(np.diff(curves[:, 2:], axis=0) > 0)  # λ_2..6 grow with m
     header, rows = read_csv(tmp_path / "fig9.csv")
-    assert abs(float(rows[0][header.index("P_m0")])) < 1e-15             # a free end is slack
+    assert abs(float(rows[0][header.index("P_m0")])) < 1e-15  # a free end is slack

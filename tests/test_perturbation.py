@@ -34,14 +34,17 @@ def gs_over_l(system: TetherSystem) -> mpmath.mpf:
 
 def series_value(coeffs, s, order):
     """Σ_{k≤order} c_k s^k in mpmath, from the exact coefficients."""
-    return sum(mpmath.mpf(sp.N(c, 40)) * s**k for k, c in enumerate(coeffs[:order + 1]))
+    return sum(mpmath.mpf(sp.N(c, 40)) * s**k for k, c in enumerate(coeffs[: order + 1]))
 
 
 def slope(s, err):
-    return np.polyfit(np.log(np.asarray(s, dtype=float)), np.log(np.asarray(err, dtype=float)), 1)[0]
+    return np.polyfit(np.log(np.asarray(s, dtype=float)), np.log(np.asarray(err, dtype=float)), 1)[
+        0
+    ]
 
 
 # --- exact symbolic identities -------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("n", range(6))
 def test_legendre_q_is_the_ferrers_function_of_the_second_kind(n):
@@ -49,7 +52,8 @@ def test_legendre_q_is_the_ferrers_function_of_the_second_kind(n):
     assert sp.simplify(sp.diff((1 - X**2) * sp.diff(q, X), X) + n * (n + 1) * q) == 0
     assert sp.simplify(q - (md.legendre_p(n) * sp.atanh(X) - md.legendre_w(n))) == 0
     assert float(q.subs(X, sp.Rational(3, 10))) == pytest.approx(
-        float(mpmath.legenq(n, 0, 0.3, type=2)), rel=1e-14)
+        float(mpmath.legenq(n, 0, 0.3, type=2)), rel=1e-14
+    )
 
 
 @pytest.mark.parametrize("n", [1, 3, 7])
@@ -68,7 +72,7 @@ def test_degree_derivatives_are_the_derivatives_of_p_nu(n):
     d = md.degree_derivatives(n)
     for x in (-0.7, -0.2, 0.05):
         for j in (1, 2):
-            exact = mpmath.diff(lambda nu: mpmath.legenp(nu, 0, -x, type=2), n, j)
+            exact = mpmath.diff(lambda nu, x=x: mpmath.legenp(nu, 0, -x, type=2), n, j)
             assert float(d[j].as_expr().subs(X, x)) == pytest.approx(float(exact), rel=1e-12)
 
 
@@ -89,15 +93,27 @@ def test_limit_and_first_order_closed_form(mode):
     lam0 = sp.Rational(n * (n + 1), 2)
     c = md.eigenvalue_series(mode)
     assert c[0] == lam0
-    assert sp.simplify(c[1] + (2 * n + 1) * (lam0 - 1) * sp.factorial2(2 * k + 1) ** 2
-                       / (2 * lam0 * 4**k * sp.factorial(k) ** 2)) == 0
+    assert (
+        sp.simplify(
+            c[1]
+            + (2 * n + 1)
+            * (lam0 - 1)
+            * sp.factorial2(2 * k + 1) ** 2
+            / (2 * lam0 * 4**k * sp.factorial(k) ** 2)
+        )
+        == 0
+    )
 
 
 def test_mode_2_coefficients():
     c = md.perturbation_solution(2).eigenvalue_in_s()
     log2 = sp.log(2)
-    expected = (6, sp.Rational(-105, 16), sp.Rational(8775, 512) - 1575 * log2 / 64,
-                sp.Rational(-5085, 64) - 70875 * log2**2 / 512 + 431775 * log2 / 2048)
+    expected = (
+        6,
+        sp.Rational(-105, 16),
+        sp.Rational(8775, 512) - 1575 * log2 / 64,
+        sp.Rational(-5085, 64) - 70875 * log2**2 / 512 + 431775 * log2 / 2048,
+    )
     assert all(sp.simplify(a - b) == 0 for a, b in zip(c, expected))
 
 
@@ -116,7 +132,7 @@ def test_coefficients_hold_only_the_expected_constants():
         for c in md.eigenvalue_series(mode) + md.exact_series(mode).end_value:
             assert not c.free_symbols
             assert {a for a in c.atoms(sp.log, sp.zeta, sp.NumberSymbol)} <= allowed
-        assert not any(c.has(sp.pi) for c in md.eigenvalue_series(mode))     # π cancels
+        assert not any(c.has(sp.pi) for c in md.eigenvalue_series(mode))  # π cancels
 
 
 @pytest.mark.parametrize("mode", [2, 4, 6])
@@ -142,8 +158,15 @@ def test_legendre_form_is_the_same_function():
     def expanded(expr):
         """Every logarithm in terms of ln(1 − x), ln(1 + x) and ln 2 (valid for |x| < 1)."""
         a, b = sp.log(1 - X), sp.log(1 + X)
-        return sp.expand(expr.xreplace({sp.log((1 - X**2) / 4): a + b - 2 * sp.log(2),
-                                        md.LOG_END: a - sp.log(2), sp.atanh(X): (b - a) / 2}))
+        return sp.expand(
+            expr.xreplace(
+                {
+                    sp.log((1 - X**2) / 4): a + b - 2 * sp.log(2),
+                    md.LOG_END: a - sp.log(2),
+                    sp.atanh(X): (b - a) / 2,
+                }
+            )
+        )
 
     psi = md.perturbation_solution(2).psi(1)
     assert sp.simplify(expanded(md.explicit_legendre(md.legendre_form(psi)) - psi.as_expr())) == 0
@@ -152,17 +175,22 @@ def test_legendre_form_is_the_same_function():
         psi = md.perturbation_solution(mode).psi(2)
         form = md.explicit_legendre(md.legendre_form(psi))
         for x in (sp.Rational(-4, 5), sp.Rational(1, 10)):
-            assert sp.N(form.subs(X, x) - psi.as_expr().subs(X, x), 30) == pytest.approx(0, abs=1e-25)
+            assert sp.N(form.subs(X, x) - psi.as_expr().subs(X, x), 30) == pytest.approx(
+                0, abs=1e-25
+            )
 
 
 # --- generated code against the fresh derivation ------------------------------------------------
+
 
 def test_committed_perturbation_code_is_current():
     text = (codegen.GENERATED_DIR / "perturbation.py").read_text(encoding="utf-8")
     assert codegen.MODULES["perturbation.py"]() == text
 
 
-@pytest.mark.parametrize("table, field", [("EIGENVALUES", "eigenvalue"), ("END_VALUES", "end_value")])
+@pytest.mark.parametrize(
+    "table, field", [("EIGENVALUES", "eigenvalue"), ("END_VALUES", "end_value")]
+)
 def test_generated_series_equal_the_exact_coefficients(table, field):
     s = np.random.default_rng(6).uniform(0.0, 0.3, 16)
     for k, function in getattr(generated, table).items():
@@ -181,17 +209,18 @@ def test_generated_eigenfunctions_equal_the_fresh_derivation():
         for i, mode in enumerate(MODES):
             phi = md.perturbation_solution(mode).eigenfunction_in_s()
             fresh = sp.lambdify((X, S), sum(S**j * phi[j] for j in range(k + 1)), "mpmath")
-            np.testing.assert_allclose(values[i], [float(fresh(a, b)) for a, b in zip(x, s)],
-                                       rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(
+                values[i], [float(fresh(a, b)) for a, b in zip(x, s)], rtol=1e-12, atol=1e-12
+            )
 
 
 def test_numeric_layer_does_not_import_sympy():
-    code = ("import sys, tether_num.perturbation, tether_num.modes; "
-            "sys.exit('sympy' in sys.modules)")
+    code = "import sys, tether_num.perturbation, tether_num.modes; sys.exit('sympy' in sys.modules)"
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
 
 
 # --- accuracy against the exact characteristic equation ------------------------------------------
+
 
 def test_eigenvalue_error_falls_at_the_predicted_order():
     """Order K leaves an error O(s^{K+1}): log-log slopes within ±0.3, modes 2–6, K = 0…8."""
@@ -202,15 +231,19 @@ def test_eigenvalue_error_falls_at_the_predicted_order():
         for mode in MODES[1:]:
             coeffs = md.eigenvalue_series(mode)
             for k in range(md.EIGENVALUE_ORDER + 1):
-                err = [abs(series_value(coeffs, v, k) / lam[mode - 1] - 1) for v, lam in zip(s, exact)]
+                err = [
+                    abs(series_value(coeffs, v, k) / lam[mode - 1] - 1) for v, lam in zip(s, exact)
+                ]
                 assert slope(s, err) == pytest.approx(k + 1, abs=0.3), (mode, k)
 
 
 def test_sedsat_eigenvalues():
     """GS/L = 0.0855: order 3 within 2e-5 relative (measured ≤ 7.8e-6), order 8 within 1e-9."""
     exact = np.array(eigenvalues(SEDSAT, 6, "legendre").lambdas)
-    errors = [np.abs(eigenvalues(SEDSAT, 6, "perturbation", order=k).lambdas / exact - 1)
-              for k in pert.EIGENVALUE_ORDERS]
+    errors = [
+        np.abs(eigenvalues(SEDSAT, 6, "perturbation", order=k).lambdas / exact - 1)
+        for k in pert.EIGENVALUE_ORDERS
+    ]
     assert np.all(errors[3][1:] < 2e-5)
     assert np.all(errors[8] < 1e-9)
     assert np.all(np.diff(np.array(errors)[:, 1:], axis=0) < 0)
@@ -230,7 +263,7 @@ def test_eigenfunction_error_falls_at_the_predicted_order():
             errors[k].append(np.max(np.abs(approx - exact), axis=1))
     for k, err in errors.items():
         err = np.array(err)
-        assert np.all(err[:, 0] < 1e-14)                         # mode 1 is exact
+        assert np.all(err[:, 0] < 1e-14)  # mode 1 is exact
         for i in range(1, 6):
             assert slope(s, err[:, i]) == pytest.approx(k + 1, abs=0.3), (i + 1, k)
 
@@ -242,22 +275,31 @@ def test_sedsat_eigenfunctions_normalised_at_the_satellite():
     assert approx.modes.method == "perturbation"
     error = np.max(np.abs(approx.psi - exact), axis=1) / np.max(np.abs(exact), axis=1)
     assert error[0] < 1e-8 and np.all(error < 0.05)
-    assert np.all(error[1:] > 1e-4)          # the order-2 shape, not an exact solution
+    assert np.all(error[1:] > 1e-4)  # the order-2 shape, not an exact solution
     assert pert.end_value_series(SEDSAT.sigma_s) == pytest.approx(
-        1 / eigenfunctions(SEDSAT, 6, "legendre", sigma=[SEDSAT.sigma_b]).psi[:, 0], rel=1e-6)
+        1 / eigenfunctions(SEDSAT, 6, "legendre", sigma=[SEDSAT.sigma_b]).psi[:, 0], rel=1e-6
+    )
 
 
 # --- the numeric interface ------------------------------------------------------------------------
 
-@pytest.mark.parametrize("call, fragment", [
-    (lambda: pert.perturbation_eigenvalues(SEDSAT.replace(end_mass_kg=3.0), 6),
-     r"end_mass_kg = 3.0 .* free end: allowed 0 kg"),
-    (lambda: pert.perturbation_eigenvalues(SEDSAT, 6, order=9), r"order = 9 .* 0…8"),
-    (lambda: pert.perturbation_eigenvalues(SEDSAT, 7), r"n_modes = 7 .* 1…6"),
-    (lambda: pert.eigenfunction_series(0.0, 0.1, order=3), r"order = 3 .* 0…2"),
-    (lambda: eigenvalues(SEDSAT.replace(tether_mass_kg=0.0), 2, "perturbation"),
-     r"tether_mass_kg = 0.0"),
-])
+
+@pytest.mark.parametrize(
+    "call, fragment",
+    [
+        (
+            lambda: pert.perturbation_eigenvalues(SEDSAT.replace(end_mass_kg=3.0), 6),
+            r"end_mass_kg = 3.0 .* free end: allowed 0 kg",
+        ),
+        (lambda: pert.perturbation_eigenvalues(SEDSAT, 6, order=9), r"order = 9 .* \[0, 8\]"),
+        (lambda: pert.perturbation_eigenvalues(SEDSAT, 7), r"n_modes = 7 .* \[1, 6\]"),
+        (lambda: pert.eigenfunction_series(0.0, 0.1, order=3), r"order = 3 .* \[0, 2\]"),
+        (
+            lambda: eigenvalues(SEDSAT.replace(tether_mass_kg=0.0), 2, "perturbation"),
+            r"tether_mass_kg = 0.0",
+        ),
+    ],
+)
 def test_out_of_range(call, fragment):
     with pytest.raises(ParameterError, match=fragment):
         call()

@@ -9,8 +9,14 @@ from scipy.integrate import solve_ivp
 from tether_num import SEDSAT, IntegrationError, ParameterError, ValidityWarning
 from tether_num.injection import first_cut, integrate_libration
 from tether_num.stability import (
-    BOUNDED_GROWTH, coefficients, integrate_time_equations, numba_available, orbit_peaks,
-    stability, stability_sweep, verdict,
+    BOUNDED_GROWTH,
+    coefficients,
+    integrate_time_equations,
+    numba_available,
+    orbit_peaks,
+    stability,
+    stability_sweep,
+    verdict,
 )
 
 needs_numba = pytest.mark.skipif(not numba_available(), reason="numba (the fast extra) missing")
@@ -23,6 +29,7 @@ def column(direction, solution, mode, n_modes):
 
 # --- the coefficients ----------------------------------------------------------------------------
 
+
 def test_mode_one_coefficients_are_the_libration_variational_equations():
     """G − H = 3 cos 2θ/κ (in plane) and G + 1/κ = (1 + θ')² + 3 cos²θ/κ (out of plane)."""
     rng = np.random.default_rng(1)
@@ -31,12 +38,15 @@ def test_mode_one_coefficients_are_the_libration_variational_equations():
     kappa, damping, accel, g, h = coefficients(nu, theta, dtheta, e)
     np.testing.assert_allclose(kappa, 1 + e * np.cos(nu))
     np.testing.assert_allclose(g - h, 3 * np.cos(2 * theta) / kappa, atol=1e-13)
-    np.testing.assert_allclose(g + 1 / kappa, (1 + dtheta) ** 2 + 3 * np.cos(theta) ** 2 / kappa,
-                               atol=1e-13)
+    np.testing.assert_allclose(
+        g + 1 / kappa, (1 + dtheta) ** 2 + 3 * np.cos(theta) ** 2 / kappa, atol=1e-13
+    )
     # θ'' of Eq. 2 solved for θ''
     np.testing.assert_allclose(
-        kappa * accel - 2 * e * np.sin(nu) * (1 + dtheta) + 3 * np.sin(theta) * np.cos(theta), 0,
-        atol=1e-13)
+        kappa * accel - 2 * e * np.sin(nu) * (1 + dtheta) + 3 * np.sin(theta) * np.cos(theta),
+        0,
+        atol=1e-13,
+    )
 
 
 @pytest.mark.parametrize("integrator", ["numpy", pytest.param("numba", marks=needs_numba)])
@@ -44,19 +54,31 @@ def test_in_plane_mode_one_is_the_derivative_of_the_libration(integrator):
     """Z_1 (λ = 1) from (1, 0) and (0, 1) equals ∂θ/∂θ_0 and ∂θ/∂θ'_0 by finite differences."""
     first = first_cut(SEDSAT, 58.0, 0.0)
     orbits, step = 3, 1e-6
-    _, ends, _, _, _ = integrate_time_equations(first.e, first.nu_i_rad, first.theta0_rad,
-                                                first.dtheta0, [1.0], orbits, rtol=1e-12,
-                                                atol=1e-13, integrator=integrator)
+    _, ends, _, _, _ = integrate_time_equations(
+        first.e,
+        first.nu_i_rad,
+        first.theta0_rad,
+        first.dtheta0,
+        [1.0],
+        orbits,
+        rtol=1e-12,
+        atol=1e-13,
+        integrator=integrator,
+    )
     nu = first.nu_i_rad + 2 * math.pi * np.arange(1, orbits + 1)
 
     def theta_at(theta0, dtheta0):
         sol = integrate_libration(first.e, first.nu_i_rad, theta0, dtheta0, nu[-1], 1e-13, 1e-14)
         return sol(nu)[0]
 
-    d_theta0 = (theta_at(first.theta0_rad + step, first.dtheta0)
-                - theta_at(first.theta0_rad - step, first.dtheta0)) / (2 * step)
-    d_dtheta0 = (theta_at(first.theta0_rad, first.dtheta0 + step)
-                 - theta_at(first.theta0_rad, first.dtheta0 - step)) / (2 * step)
+    d_theta0 = (
+        theta_at(first.theta0_rad + step, first.dtheta0)
+        - theta_at(first.theta0_rad - step, first.dtheta0)
+    ) / (2 * step)
+    d_dtheta0 = (
+        theta_at(first.theta0_rad, first.dtheta0 + step)
+        - theta_at(first.theta0_rad, first.dtheta0 - step)
+    ) / (2 * step)
     np.testing.assert_allclose(ends[:, column(1, 0, 0, 1)], d_theta0, rtol=1e-6, atol=1e-6)
     np.testing.assert_allclose(ends[:, column(1, 1, 0, 1)], d_dtheta0, rtol=1e-6, atol=1e-6)
     # the libration itself rides along unchanged
@@ -64,6 +86,7 @@ def test_in_plane_mode_one_is_the_derivative_of_the_libration(integrator):
 
 
 # --- Floquet theory in the circular orbit ---------------------------------------------------------
+
 
 def floquet(lam, theta_m, out_of_plane):
     """Largest Floquet multiplier modulus of one mode over a libration period (e = 0), the period
@@ -75,15 +98,22 @@ def floquet(lam, theta_m, out_of_plane):
         g = (1 + dtheta) ** 2 - (1 - 3 * math.cos(theta) ** 2)
         h = 3 * math.sin(theta) ** 2 + 2 * dtheta + dtheta**2
         q = lam * g + 1.0 if out_of_plane else lam * g - h
-        return [dtheta, -3 * math.sin(theta) * math.cos(theta),
-                y[3], -q * y[2], y[5], -q * y[4]]
+        return [dtheta, -3 * math.sin(theta) * math.cos(theta), y[3], -q * y[2], y[5], -q * y[4]]
 
     def back_at_bottom(nu, y):
         return y[0]
+
     back_at_bottom.direction = 1.0
 
-    sol = solve_ivp(rhs, (0, 40), [0, dtheta0, 1, 0, 0, 1], method="DOP853", rtol=1e-12,
-                    atol=1e-13, events=back_at_bottom)
+    sol = solve_ivp(
+        rhs,
+        (0, 40),
+        [0, dtheta0, 1, 0, 0, 1],
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-13,
+        events=back_at_bottom,
+    )
     period = sol.t_events[0][1]  # the first event is the start itself
     x = sol.y_events[0][1]
     monodromy = np.array([[x[2], x[4]], [x[3], x[5]]])
@@ -102,8 +132,9 @@ def test_circular_orbit_growth_matches_floquet_multipliers(out_of_plane):
     stable = [k for k, (_, _, trace) in enumerate(floquets) if abs(trace) < 1.8]
     assert rates[unstable] > 0.2 and len(stable) >= 3
     chosen = [unstable, *stable[:: len(stable) // 3][:3]]
-    envelope, _, _, _, _ = integrate_time_equations(0.0, 0.0, 0.0, math.sqrt(3) * math.sin(theta_m),
-                                                    lambdas[chosen], orbits=60)
+    envelope, _, _, _, _ = integrate_time_equations(
+        0.0, 0.0, 0.0, math.sqrt(3) * math.sin(theta_m), lambdas[chosen], orbits=60
+    )
     d = 0 if out_of_plane else 1
     for k, index in enumerate(chosen):
         for s in range(2):
@@ -117,6 +148,7 @@ def test_circular_orbit_growth_matches_floquet_multipliers(out_of_plane):
 
 
 # --- envelopes, verdicts, convergence -------------------------------------------------------------
+
 
 def test_orbit_peaks_finds_the_extremum_inside_a_step():
     nu = np.linspace(0, 2 * math.pi, 40)
@@ -185,17 +217,23 @@ def test_sweep_with_an_executor_matches_serial():
     options = dict(orbits=3, n_modes=2)
     serial = stability_sweep(SEDSAT, [0.0, 5.0], [52.0], progress=False, **options)
     with ThreadPoolExecutor(2) as pool:
-        parallel = stability_sweep(SEDSAT, [0.0, 5.0], [52.0], executor=pool, progress=False,
-                                   **options)
+        parallel = stability_sweep(
+            SEDSAT, [0.0, 5.0], [52.0], executor=pool, progress=False, **options
+        )
     for a, b in zip(serial, parallel):
         assert a.first.system.end_mass_kg == b.first.system.end_mass_kg
         np.testing.assert_array_equal(a.envelope, b.envelope)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(orbits=0), "orbits"), (dict(orbits=2.5), "orbits"), (dict(integrator="rk4"), "integrator"),
-    (dict(rtol=0.0), "rtol"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(orbits=0), "orbits"),
+        (dict(orbits=2.5), "orbits"),
+        (dict(integrator="rk4"), "integrator"),
+        (dict(rtol=0.0), "rtol"),
+    ],
+)
 def test_bad_input(kwargs, match):
     with pytest.raises(ParameterError, match=match):
         stability(SEDSAT, 55.0, **{"n_modes": 2, **kwargs})
@@ -217,8 +255,9 @@ def test_overflow_is_an_error_not_garbage(integrator):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         with pytest.raises(IntegrationError, match="time equations"):
-            integrate_time_equations(0.0, 0.0, math.radians(80.0), 0.0, [1e6], 2,
-                                     integrator=integrator)
+            integrate_time_equations(
+                0.0, 0.0, math.radians(80.0), 0.0, [1e6], 2, integrator=integrator
+            )
 
 
 @needs_numba
@@ -230,16 +269,23 @@ def test_full_paper_sweep_converges_under_a_tighter_tolerance():
     from tether_num.paper import STABILITY_MASSES_KG, STABILITY_THETA_M_DEG
 
     with ProcessPoolExecutor() as pool:
-        runs = [stability_sweep(SEDSAT, STABILITY_MASSES_KG, STABILITY_THETA_M_DEG,
-                                executor=pool, progress=False, rtol=rtol)
-                for rtol in (1e-10, 1e-11)]
+        runs = [
+            stability_sweep(
+                SEDSAT,
+                STABILITY_MASSES_KG,
+                STABILITY_THETA_M_DEG,
+                executor=pool,
+                progress=False,
+                rtol=rtol,
+            )
+            for rtol in (1e-10, 1e-11)
+        ]
     for default, tight in zip(*runs):
         np.testing.assert_allclose(default.envelope, tight.envelope, rtol=0.01)
 
 
 def test_sweep_warns_once_for_its_slack_cases():
     with pytest.warns(ValidityWarning, match="1 of 2 cases") as caught:
-        results = stability_sweep(SEDSAT, [0.0], [55.0, 75.0], orbits=2, n_modes=1,
-                                  progress=False)
+        results = stability_sweep(SEDSAT, [0.0], [55.0, 75.0], orbits=2, n_modes=1, progress=False)
     assert len(caught) == 1 and "theta_M = 75" in str(caught[0].message)
     assert [r.slack for r in results] == [False, True]

@@ -8,8 +8,11 @@ from tether_num import SEDSAT, ParameterError, TetherSystem
 def test_mass_geometry_puts_g_at_the_centre_of_mass():
     s = TetherSystem(end_mass_kg=3.0)
     # first moment about G of S, B and the uniform tether vanishes
-    moment = (s.sat_mass_kg * s.sigma_s + s.end_mass_kg * s.sigma_b
-              + s.tether_mass_kg * 0.5 * (s.sigma_s + s.sigma_b))
+    moment = (
+        s.sat_mass_kg * s.sigma_s
+        + s.end_mass_kg * s.sigma_b
+        + s.tether_mass_kg * 0.5 * (s.sigma_s + s.sigma_b)
+    )
     assert abs(moment) < 1e-14
     assert s.sigma_s - s.sigma_b == pytest.approx(1.0, abs=1e-15)
     assert s.og_km + s.gs_km == pytest.approx(s.length_km, rel=1e-15)
@@ -23,12 +26,22 @@ def test_sedsat_derived_quantities():
     assert SEDSAT.omega_o_rad_s == pytest.approx(math.sqrt(398600.4418 / 6675.39**3))
 
 
-@pytest.mark.parametrize("changes", [
-    {"sat_mass_kg": 0.0}, {"end_mass_kg": -1.0}, {"tether_mass_kg": -0.1}, {"length_km": 0.0},
-    {"length_km": 700.0}, {"orbit_radius_km": 6000.0}, {"inclination_deg": 190.0},
-    {"ballistic_kg_m2": 0.0}, {"exospheric_temperature_K": -5.0}, {"length_km": float("nan")},
-    {"end_mass_kg": "3"},
-])
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"sat_mass_kg": 0.0},
+        {"end_mass_kg": -1.0},
+        {"tether_mass_kg": -0.1},
+        {"length_km": 0.0},
+        {"length_km": 700.0},
+        {"orbit_radius_km": 6000.0},
+        {"inclination_deg": 190.0},
+        {"ballistic_kg_m2": 0.0},
+        {"exospheric_temperature_K": -5.0},
+        {"length_km": float("nan")},
+        {"end_mass_kg": "3"},
+    ],
+)
 def test_bad_parameters_name_the_field(changes):
     (name,) = changes
     with pytest.raises(ParameterError, match=name):

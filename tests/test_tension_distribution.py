@@ -1,4 +1,4 @@
-"""The space factor P(σ) of the tether tension (SPEC §8)."""
+"""The space factor P(σ) of the tether tension (docs/model.md §8)."""
 
 import math
 
@@ -12,9 +12,12 @@ from tether_num import SEDSAT, ParameterError, TetherSystem
 from tether_num.tension import mass_ratios, sigma_eq2, tension_distribution, tether_abscissa
 
 masses = st.floats(min_value=1e-3, max_value=1e3)
-systems = st.builds(lambda M, m, rho: TetherSystem(sat_mass_kg=M, end_mass_kg=m,
-                                                   tether_mass_kg=rho),
-                    masses, st.one_of(st.just(0.0), masses), masses)
+systems = st.builds(
+    lambda M, m, rho: TetherSystem(sat_mass_kg=M, end_mass_kg=m, tether_mass_kg=rho),
+    masses,
+    st.one_of(st.just(0.0), masses),
+    masses,
+)
 
 
 @settings(max_examples=50, deadline=None)
@@ -34,9 +37,11 @@ def test_end_tensions_carry_the_end_masses(system):
     sat_ratio, end_ratio = mass_ratios(system)
     scale = sigma_eq2(system)
     assert tension_distribution(system, system.sigma_s) == pytest.approx(
-        sat_ratio * system.sigma_s, rel=1e-9, abs=1e-13 * scale)
+        sat_ratio * system.sigma_s, rel=1e-9, abs=1e-13 * scale
+    )
     assert tension_distribution(system, system.sigma_b) == pytest.approx(
-        end_ratio * abs(system.sigma_b), rel=1e-9, abs=1e-13 * scale)
+        end_ratio * abs(system.sigma_b), rel=1e-9, abs=1e-13 * scale
+    )
 
 
 @pytest.mark.parametrize("m", [0.0, 3.0, 40.0])
@@ -46,7 +51,8 @@ def test_tension_balances_the_load_of_the_tether(m):
     for sigma in np.linspace(system.sigma_b, system.sigma_s, 7):
         load, _ = quad(lambda s: s, sigma, system.sigma_s)
         assert tension_distribution(system, sigma) == pytest.approx(
-            tension_distribution(system, system.sigma_s) + load, rel=1e-12, abs=1e-14)
+            tension_distribution(system, system.sigma_s) + load, rel=1e-12, abs=1e-14
+        )
 
 
 def test_free_end_is_slack_and_tension_peaks_at_the_centre_of_mass():
@@ -60,8 +66,9 @@ def test_free_end_is_slack_and_tension_peaks_at_the_centre_of_mass():
 
 
 def test_heavier_end_mass_stretches_the_tether_more():
-    values = [tension_distribution(SEDSAT.replace(end_mass_kg=m), -0.3)
-              for m in (0.0, 1.0, 5.0, 15.0)]
+    values = [
+        tension_distribution(SEDSAT.replace(end_mass_kg=m), -0.3) for m in (0.0, 1.0, 5.0, 15.0)
+    ]
     assert np.all(np.diff(values) > 0)
 
 

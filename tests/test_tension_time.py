@@ -8,8 +8,14 @@ from tether_num import SEDSAT
 from tether_num.cli import main
 from tether_num.errors import ParameterError
 from tether_num.injection import first_cut, integrate_libration, libration
-from tether_num.tension import (CIRCULAR_TENSION_LIMIT_DEG, circular_tension_limit,
-                                libration_time_factor, slack_check, tension_limit, time_factor)
+from tether_num.tension import (
+    CIRCULAR_TENSION_LIMIT_DEG,
+    circular_tension_limit,
+    libration_time_factor,
+    slack_check,
+    tension_limit,
+    time_factor,
+)
 
 ARCSIN_ROOT_5_6_DEG = 65.905157  # arcsin √(5/6) in degrees, from the closed form
 

@@ -1,6 +1,6 @@
 """Approximate orbits from the ε-expansions, and how far they are from the exact ones.
 
-The expansions (SPEC §3, §5) are derived by :mod:`tether_sym` and run here from the generated module
+The expansions (docs/model.md §3, §5) are derived by :mod:`tether_sym` and run here from the generated module
 :mod:`tether_num._generated.expansions`. Truncation orders available:
 
 * pendulum release — G after the first cut, and the satellite in the one-cut procedure: a, e,
@@ -26,10 +26,10 @@ import numpy as np
 from ._generated.expansions import PENDULUM_RELEASE, SECOND_CUT
 from ._results import jsonable, scalar_or_array
 from .constants import R_E_KM
-from .errors import ParameterError
 from .injection import FirstCut, SecondCut, first_cut, pendulum_rate, second_cut
 from .sweep import parallel_map
 from .system import TetherSystem
+from .validation import check_choice
 
 ORDERS = tuple(PENDULUM_RELEASE)
 """Truncation orders of the pendulum release (first cut, one cut): 1, 2, 3."""
@@ -61,15 +61,17 @@ class ApproximateOrbit:
 
     def to_dict(self) -> dict:
         """JSON-ready {a_km, e, h_p_km, h_a_km, order}."""
-        return {"a_km": jsonable(self.a_km), "e": jsonable(self.e), "h_p_km": jsonable(self.h_p_km),
-                "h_a_km": jsonable(self.h_a_km), "order": self.order}
+        return {
+            "a_km": jsonable(self.a_km),
+            "e": jsonable(self.e),
+            "h_p_km": jsonable(self.h_p_km),
+            "h_a_km": jsonable(self.h_a_km),
+            "order": self.order,
+        }
 
 
 def _check_order(order: int) -> int:
-    if isinstance(order, bool) or order not in ORDERS:
-        allowed = ", ".join(map(str, ORDERS))
-        raise ParameterError(f"order = {order!r} is out of range: allowed {allowed}")
-    return order
+    return check_choice("order", order, ORDERS)
 
 
 def _dimensional(system: TetherSystem, expansion: tuple, order: int) -> ApproximateOrbit:
@@ -80,8 +82,9 @@ def _dimensional(system: TetherSystem, expansion: tuple, order: int) -> Approxim
     return ApproximateOrbit(*(scalar_or_array(x) for x in values), order=order)
 
 
-def _pendulum_release(system: TetherSystem, arm_km: float, u: float, delta_deg: float,
-                      order: int) -> ApproximateOrbit:
+def _pendulum_release(
+    system: TetherSystem, arm_km: float, u: float, delta_deg: float, order: int
+) -> ApproximateOrbit:
     release = PENDULUM_RELEASE[_check_order(order)]
     epsilon = arm_km / (2.0 * system.orbit_radius_km)
     return _dimensional(system, release(epsilon, u, math.radians(delta_deg)), order)
@@ -92,8 +95,9 @@ def approximate_first_cut(first: FirstCut, order: int = 1) -> ApproximateOrbit:
     return _pendulum_release(first.system, first.system.og_km, first.u, first.delta_deg, order)
 
 
-def approximate_one_cut(system: TetherSystem, theta_m_deg: float = 60.0, delta_deg: float = 2.0,
-                        order: int = 1) -> ApproximateOrbit:
+def approximate_one_cut(
+    system: TetherSystem, theta_m_deg: float = 60.0, delta_deg: float = 2.0, order: int = 1
+) -> ApproximateOrbit:
     """The one-cut baseline from the same expansion with OG replaced by L (ε = L/(2 R_O)).
 
     Parameters
@@ -104,8 +108,9 @@ def approximate_one_cut(system: TetherSystem, theta_m_deg: float = 60.0, delta_d
     order : int
         Truncation order, 1, 2 or 3.
     """
-    return _pendulum_release(system, system.length_km, pendulum_rate(theta_m_deg, delta_deg),
-                             delta_deg, order)
+    return _pendulum_release(
+        system, system.length_km, pendulum_rate(theta_m_deg, delta_deg), delta_deg, order
+    )
 
 
 def approximate_second_cut(second: SecondCut, order: int = 1) -> ApproximateOrbit:
@@ -115,8 +120,15 @@ def approximate_second_cut(second: SecondCut, order: int = 1) -> ApproximateOrbi
     """
     used = min(_check_order(order), max(SECOND_CUT_ORDERS))
     first, system = second.first, second.first.system
-    expansion = SECOND_CUT[used](system.epsilon, system.beta, first.u, math.radians(first.delta_deg),
-                                 second.nu_c_rad, second.theta_c_rad, second.dtheta_c)
+    expansion = SECOND_CUT[used](
+        system.epsilon,
+        system.beta,
+        first.u,
+        math.radians(first.delta_deg),
+        second.nu_c_rad,
+        second.theta_c_rad,
+        second.dtheta_c,
+    )
     return _dimensional(system, expansion, used)
 
 
@@ -138,13 +150,19 @@ class ApproximateInjection:
     def values(self) -> dict[str, float | np.ndarray]:
         """{a_km, e, h_pg_km, h_ag_km, a_s_km, e_s, h_ps_km, h_as_km} (the exact pipeline's names)."""
         f, s = self.first, self.second
-        return dict(zip(FIRST_CUT_KEYS + SECOND_CUT_KEYS,
-                        (f.a_km, f.e, f.h_p_km, f.h_a_km, s.a_km, s.e, s.h_p_km, s.h_a_km)))
+        return dict(
+            zip(
+                FIRST_CUT_KEYS + SECOND_CUT_KEYS,
+                (f.a_km, f.e, f.h_p_km, f.h_a_km, s.a_km, s.e, s.h_p_km, s.h_a_km),
+            )
+        )
 
     def to_dict(self) -> dict:
         """JSON-ready values, the requested ``order`` and the ``second_cut_order`` actually used."""
-        return ({key: jsonable(value) for key, value in self.values().items()}
-                | {"order": self.order, "second_cut_order": self.second.order})
+        return {key: jsonable(value) for key, value in self.values().items()} | {
+            "order": self.order,
+            "second_cut_order": self.second.order,
+        }
 
 
 def approximate_injection(second: SecondCut, order: int = 1) -> ApproximateInjection:
@@ -157,16 +175,29 @@ def approximate_injection(second: SecondCut, order: int = 1) -> ApproximateInjec
     order : int
         Truncation order 1, 2 or 3 (the second cut uses at most 2).
     """
-    return ApproximateInjection(approximate_first_cut(second.first, order),
-                                approximate_second_cut(second, order), order)
+    return ApproximateInjection(
+        approximate_first_cut(second.first, order), approximate_second_cut(second, order), order
+    )
 
 
 def exact_values(second: SecondCut) -> dict[str, float | np.ndarray]:
     """The exact counterparts of :meth:`ApproximateInjection.values`."""
     first = second.first
-    return dict(zip(FIRST_CUT_KEYS + SECOND_CUT_KEYS,
-                    (first.a_km, first.e, first.h_pg_km, first.h_ag_km,
-                     second.a_s_km, second.e_s, second.h_ps_km, second.h_as_km)))
+    return dict(
+        zip(
+            FIRST_CUT_KEYS + SECOND_CUT_KEYS,
+            (
+                first.a_km,
+                first.e,
+                first.h_pg_km,
+                first.h_ag_km,
+                second.a_s_km,
+                second.e_s,
+                second.h_ps_km,
+                second.h_as_km,
+            ),
+        )
+    )
 
 
 @dataclass(frozen=True)
@@ -191,18 +222,28 @@ class ApproximationErrors:
 
     def max_abs(self) -> dict[str, dict[int, float]]:
         """Largest |error| over the sweep, per quantity and order."""
-        return {q: {k: float(np.max(np.abs(err))) for k, err in by_order.items()}
-                for q, by_order in self.errors.items()}
+        return {
+            q: {k: float(np.max(np.abs(err))) for k, err in by_order.items()}
+            for q, by_order in self.errors.items()
+        }
 
     def to_dict(self) -> dict:
         """JSON-ready axes, ε, errors (nested lists; order keys as strings) and their maxima."""
-        return {"L_km": self.lengths_km.tolist(), "theta_m_deg": self.theta_m_deg.tolist(),
-                "delta_deg": self.delta_deg.tolist(), "nu_c_deg": self.nu_c_deg.tolist(),
-                "epsilon": self.epsilon.tolist(),
-                "errors": {q: {str(k): err.tolist() for k, err in by_order.items()}
-                           for q, by_order in self.errors.items()},
-                "max_abs": {q: {str(k): v for k, v in by_order.items()}
-                            for q, by_order in self.max_abs().items()}}
+        return {
+            "L_km": self.lengths_km.tolist(),
+            "theta_m_deg": self.theta_m_deg.tolist(),
+            "delta_deg": self.delta_deg.tolist(),
+            "nu_c_deg": self.nu_c_deg.tolist(),
+            "epsilon": self.epsilon.tolist(),
+            "errors": {
+                q: {str(k): err.tolist() for k, err in by_order.items()}
+                for q, by_order in self.errors.items()
+            },
+            "max_abs": {
+                q: {str(k): v for k, v in by_order.items()}
+                for q, by_order in self.max_abs().items()
+            },
+        }
 
 
 def _case_errors(case: tuple) -> dict[str, dict[int, np.ndarray]]:
@@ -220,10 +261,15 @@ def _case_errors(case: tuple) -> dict[str, dict[int, np.ndarray]]:
     return errors
 
 
-def compare_approximations(system: TetherSystem, lengths_km: Sequence[float],
-                           theta_m_deg: Sequence[float], delta_deg: Sequence[float],
-                           nu_c_deg: Sequence[float], executor: Executor | None = None,
-                           progress: bool = True) -> ApproximationErrors:
+def compare_approximations(
+    system: TetherSystem,
+    lengths_km: Sequence[float],
+    theta_m_deg: Sequence[float],
+    delta_deg: Sequence[float],
+    nu_c_deg: Sequence[float],
+    executor: Executor | None = None,
+    progress: bool = True,
+) -> ApproximationErrors:
     """Approximate minus exact orbits over a grid of tether lengths and cut parameters.
 
     Each (L, θ_M, δ) case runs the exact pipeline once (one libration covers every ν_c) and every
@@ -248,15 +294,23 @@ def compare_approximations(system: TetherSystem, lengths_km: Sequence[float],
     -------
     ApproximationErrors
     """
-    lengths, thetas, deltas, nus = (np.atleast_1d(np.asarray(x, dtype=float))
-                                    for x in (lengths_km, theta_m_deg, delta_deg, nu_c_deg))
+    lengths, thetas, deltas, nus = (
+        np.atleast_1d(np.asarray(x, dtype=float))
+        for x in (lengths_km, theta_m_deg, delta_deg, nu_c_deg)
+    )
     systems = [system.replace(length_km=length) for length in lengths]
     cases = [(s.parameters(), th, de, nus) for s in systems for th in thetas for de in deltas]
     results = parallel_map(_case_errors, cases, executor, progress, desc="expansions vs exact")
     shape = (len(lengths), len(thetas), len(deltas))
-    errors = {key: {order: np.stack([r[key][order] for r in results]).reshape(
-                        shape + results[0][key][order].shape)
-                    for order in by_order}
-              for key, by_order in results[0].items()}
-    return ApproximationErrors(lengths, thetas, deltas, nus, np.array([s.epsilon for s in systems]),
-                               errors)
+    errors = {
+        key: {
+            order: np.stack([r[key][order] for r in results]).reshape(
+                shape + results[0][key][order].shape
+            )
+            for order in by_order
+        }
+        for key, by_order in results[0].items()
+    }
+    return ApproximationErrors(
+        lengths, thetas, deltas, nus, np.array([s.epsilon for s in systems]), errors
+    )

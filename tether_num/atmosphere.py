@@ -7,14 +7,14 @@ km²/kg), scale heights in km.
 
 The scale height that drag theory needs is the *density* scale height H = −ρ/(dρ/dh), the e-folding
 length of ρ itself. A model written as ρ = ρ_0 exp(−(h − h_0)/H_T(h)) has H ≠ H_T as soon as H_T
-varies with height (SPEC §6); every model here returns the density scale height.
+varies with height (docs/model.md §6); every model here returns the density scale height.
 
 Each model has a validity range [h_min_km, h_max_km]. Outside it the density is continued as an
 isothermal exponential from the nearest end of the range (the end's density and scale height), so
 it stays finite, positive and smooth; :func:`heights_in_range` and :func:`flag_heights` say when
 that happened. Models:
 
-* :class:`ExponentialAtmosphere` — the simple T_e-dependent model of SPEC §6 (default, 180–500 km);
+* :class:`ExponentialAtmosphere` — the simple T_e-dependent model of docs/model.md §6 (default, 180–500 km);
 * :class:`IsothermalAtmosphere` — constant scale height (King-Hele's assumption; cross-checks);
 * :class:`MsisAtmosphere` — NRLMSIS 2.1 through the optional ``pymsis`` package (extra ``msis``),
   averaged over local time and over the latitudes an inclined orbit visits.
@@ -74,10 +74,13 @@ def flag_heights(atmosphere: Atmosphere, h_km: ArrayLike, what: str = "height") 
     """Like :func:`heights_in_range`, and warn (:class:`ValidityWarning`) if any is outside."""
     inside = heights_in_range(atmosphere, h_km)
     if not np.all(inside):
-        warnings.warn(f"{what} {height_span(np.asarray(h_km, dtype=float)[~inside])} is outside "
-                      f"the atmosphere model's range [{atmosphere.h_min_km:.6g}, "
-                      f"{atmosphere.h_max_km:.6g}] km: density continued isothermally",
-                      ValidityWarning, stacklevel=2)
+        warnings.warn(
+            f"{what} {height_span(np.asarray(h_km, dtype=float)[~inside])} is outside "
+            f"the atmosphere model's range [{atmosphere.h_min_km:.6g}, "
+            f"{atmosphere.h_max_km:.6g}] km: density continued isothermally",
+            ValidityWarning,
+            stacklevel=2,
+        )
     return inside
 
 
@@ -106,7 +109,7 @@ class _BoundedAtmosphere:
 
 
 class ExponentialAtmosphere(_BoundedAtmosphere):
-    """The simple exponential model with a T_e-dependent, height-dependent exponent (SPEC §6).
+    """The simple exponential model with a T_e-dependent, height-dependent exponent (docs/model.md §6).
 
     ρ(h) = 6e-10 exp(−(h − 175)/H_T(h)) kg/m³ with H_T(h) = T_e/(27 − 0.012 (h − 200)) km. Its
     density scale height follows from d ln ρ/dh = −(27 − 0.012 (2h − 375))/T_e:
@@ -123,14 +126,17 @@ class ExponentialAtmosphere(_BoundedAtmosphere):
 
     RHO_175_KG_M3 = 6e-10
 
-    def __init__(self, temperature_K: float = 900.0, h_min_km: float = 180.0,
-                 h_max_km: float = 500.0) -> None:
+    def __init__(
+        self, temperature_K: float = 900.0, h_min_km: float = 180.0, h_max_km: float = 500.0
+    ) -> None:
         if not (math.isfinite(temperature_K) and temperature_K > 0):
             raise ParameterError(f"temperature_K = {temperature_K!r} is out of range: allowed > 0")
         _check_range(h_min_km, h_max_km)
         if 27.0 - 0.012 * (2.0 * h_max_km - 375.0) <= 0:
-            raise ParameterError(f"h_max_km = {h_max_km!r} is out of range: the model's scale "
-                                 f"height diverges at 1312.5 km, allowed < 1312.5")
+            raise ParameterError(
+                f"h_max_km = {h_max_km!r} is out of range: the model's scale "
+                f"height diverges at 1312.5 km, allowed < 1312.5"
+            )
         self.temperature_K = float(temperature_K)
         self.h_min_km, self.h_max_km = float(h_min_km), float(h_max_km)
 
@@ -139,15 +145,18 @@ class ExponentialAtmosphere(_BoundedAtmosphere):
         return self.temperature_K / (27.0 - 0.012 * (np.asarray(h_km, dtype=float) - 200.0))
 
     def _log_density(self, h: np.ndarray) -> np.ndarray:
-        return (math.log(self.RHO_175_KG_M3 * KG_M3_TO_KG_KM3)
-                - (h - 175.0) / self.temperature_scale_height_km(h))
+        return math.log(self.RHO_175_KG_M3 * KG_M3_TO_KG_KM3) - (
+            h - 175.0
+        ) / self.temperature_scale_height_km(h)
 
     def _scale_height(self, h: np.ndarray) -> np.ndarray:
         return self.temperature_K / (27.0 - 0.012 * (2.0 * h - 375.0))
 
     def __repr__(self) -> str:
-        return (f"ExponentialAtmosphere(temperature_K={self.temperature_K!r}, "
-                f"h_min_km={self.h_min_km!r}, h_max_km={self.h_max_km!r})")
+        return (
+            f"ExponentialAtmosphere(temperature_K={self.temperature_K!r}, "
+            f"h_min_km={self.h_min_km!r}, h_max_km={self.h_max_km!r})"
+        )
 
 
 class IsothermalAtmosphere(_BoundedAtmosphere):
@@ -165,14 +174,22 @@ class IsothermalAtmosphere(_BoundedAtmosphere):
         Validity range, km (default: everywhere above the surface).
     """
 
-    def __init__(self, density_kg_km3: float, reference_height_km: float, scale_height_km: float,
-                 h_min_km: float = 0.0, h_max_km: float = math.inf) -> None:
+    def __init__(
+        self,
+        density_kg_km3: float,
+        reference_height_km: float,
+        scale_height_km: float,
+        h_min_km: float = 0.0,
+        h_max_km: float = math.inf,
+    ) -> None:
         if not (math.isfinite(density_kg_km3) and density_kg_km3 > 0):
-            raise ParameterError(f"density_kg_km3 = {density_kg_km3!r} is out of range: "
-                                 f"allowed > 0")
+            raise ParameterError(
+                f"density_kg_km3 = {density_kg_km3!r} is out of range: allowed > 0"
+            )
         if not (math.isfinite(scale_height_km) and scale_height_km > 0):
-            raise ParameterError(f"scale_height_km = {scale_height_km!r} is out of range: "
-                                 f"allowed > 0")
+            raise ParameterError(
+                f"scale_height_km = {scale_height_km!r} is out of range: allowed > 0"
+            )
         _check_range(h_min_km, h_max_km)
         self.rho_ref_kg_km3 = float(density_kg_km3)
         self.h_ref_km = float(reference_height_km)
@@ -186,8 +203,10 @@ class IsothermalAtmosphere(_BoundedAtmosphere):
         return np.full_like(h, self.H_km)
 
     def __repr__(self) -> str:
-        return (f"IsothermalAtmosphere(density_kg_km3={self.rho_ref_kg_km3!r}, "
-                f"reference_height_km={self.h_ref_km!r}, scale_height_km={self.H_km!r})")
+        return (
+            f"IsothermalAtmosphere(density_kg_km3={self.rho_ref_kg_km3!r}, "
+            f"reference_height_km={self.h_ref_km!r}, scale_height_km={self.H_km!r})"
+        )
 
 
 class MsisAtmosphere(_BoundedAtmosphere):
@@ -223,14 +242,23 @@ class MsisAtmosphere(_BoundedAtmosphere):
     SAMPLES = 12
     """Local times and arguments of latitude in the average."""
 
-    def __init__(self, f107_sfu: float, ap: float, f107a_sfu: float | None = None,
-                 date: str = "2000-03-20T12:00", inclination_deg: float = 57.0,
-                 h_min_km: float = 100.0, h_max_km: float = 1000.0) -> None:
+    def __init__(
+        self,
+        f107_sfu: float,
+        ap: float,
+        f107a_sfu: float | None = None,
+        date: str = "2000-03-20T12:00",
+        inclination_deg: float = 57.0,
+        h_min_km: float = 100.0,
+        h_max_km: float = 1000.0,
+    ) -> None:
         try:
             import pymsis
         except ImportError as exc:
-            raise ImportError("MsisAtmosphere needs the optional package pymsis: install it with "
-                              "`pip install pymsis` (extra `msis`)") from exc
+            raise ImportError(
+                "MsisAtmosphere needs the optional package pymsis: install it with "
+                "`pip install pymsis` (extra `msis`)"
+            ) from exc
         f107a_sfu = f107_sfu if f107a_sfu is None else f107a_sfu
         for name, value in (("f107_sfu", f107_sfu), ("f107a_sfu", f107a_sfu)):
             if not (math.isfinite(value) and value > 0):
@@ -238,12 +266,15 @@ class MsisAtmosphere(_BoundedAtmosphere):
         if not (math.isfinite(ap) and ap >= 0):
             raise ParameterError(f"ap = {ap!r} is out of range: allowed >= 0")
         if not 0 <= inclination_deg <= 180:
-            raise ParameterError(f"inclination_deg = {inclination_deg!r} is out of range: "
-                                 f"allowed [0, 180]")
+            raise ParameterError(
+                f"inclination_deg = {inclination_deg!r} is out of range: allowed [0, 180]"
+            )
         _check_range(h_min_km, h_max_km)
         if h_min_km < 0 or h_max_km > 1000:
-            raise ParameterError(f"heights {h_min_km!r}..{h_max_km!r} km are out of range: NRLMSIS "
-                                 f"allows [0, 1000] km")
+            raise ParameterError(
+                f"heights {h_min_km!r}..{h_max_km!r} km are out of range: NRLMSIS "
+                f"allows [0, 1000] km"
+            )
         self.f107_sfu, self.f107a_sfu, self.ap = float(f107_sfu), float(f107a_sfu), float(ap)
         self.date, self.inclination_deg = date, float(inclination_deg)
         self.h_min_km, self.h_max_km = float(h_min_km), float(h_max_km)
@@ -252,8 +283,15 @@ class MsisAtmosphere(_BoundedAtmosphere):
         latitudes = np.degrees(np.arcsin(math.sin(math.radians(inclination_deg)) * np.sin(u)))
         longitudes = 360.0 * np.arange(self.SAMPLES) / self.SAMPLES
         heights = np.linspace(h_min_km, h_max_km, max(int(round(h_max_km - h_min_km)), 2) + 1)
-        out = pymsis.calculate(np.datetime64(date), longitudes, latitudes, heights,
-                               f107s=[self.f107_sfu], f107as=[self.f107a_sfu], aps=[[self.ap] * 7])
+        out = pymsis.calculate(
+            np.datetime64(date),
+            longitudes,
+            latitudes,
+            heights,
+            f107s=[self.f107_sfu],
+            f107as=[self.f107a_sfu],
+            aps=[[self.ap] * 7],
+        )
         rho = out[..., pymsis.Variable.MASS_DENSITY].reshape(-1, heights.size).mean(axis=0)
         self._log_rho = CubicSpline(heights, np.log(rho * KG_M3_TO_KG_KM3))
         self._dlog_rho = self._log_rho.derivative()
@@ -265,13 +303,16 @@ class MsisAtmosphere(_BoundedAtmosphere):
         return -1.0 / self._dlog_rho(h)
 
     def __repr__(self) -> str:
-        return (f"MsisAtmosphere(f107_sfu={self.f107_sfu!r}, ap={self.ap!r}, "
-                f"f107a_sfu={self.f107a_sfu!r}, date={self.date!r}, "
-                f"inclination_deg={self.inclination_deg!r})")
+        return (
+            f"MsisAtmosphere(f107_sfu={self.f107_sfu!r}, ap={self.ap!r}, "
+            f"f107a_sfu={self.f107a_sfu!r}, date={self.date!r}, "
+            f"inclination_deg={self.inclination_deg!r})"
+        )
 
 
 def _check_range(h_min_km: float, h_max_km: float) -> None:
     if not (math.isfinite(h_min_km) and h_min_km < h_max_km):
-        raise ParameterError(f"validity range [{h_min_km!r}, {h_max_km!r}] km is empty or not "
-                             f"finite at the bottom: allowed h_min_km < h_max_km")
-
+        raise ParameterError(
+            f"validity range [{h_min_km!r}, {h_max_km!r}] km is empty or not "
+            f"finite at the bottom: allowed h_min_km < h_max_km"
+        )

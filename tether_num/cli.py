@@ -63,8 +63,14 @@ def add_system_options(parser: argparse.ArgumentParser, skip: tuple[str, ...] = 
     group = parser.add_argument_group("tethered system (defaults: SEDSAT)")
     for flag, name, text in _SYSTEM_OPTIONS:
         if flag not in skip:
-            group.add_argument(flag, dest=name, type=float, default=getattr(SEDSAT, name),
-                               metavar="X", help=f"{text} (default {getattr(SEDSAT, name):g})")
+            group.add_argument(
+                flag,
+                dest=name,
+                type=float,
+                default=getattr(SEDSAT, name),
+                metavar="X",
+                help=f"{text} (default {getattr(SEDSAT, name):g})",
+            )
 
 
 def system_from_args(args: argparse.Namespace, **overrides: float) -> TetherSystem:
@@ -81,10 +87,20 @@ def add_json_option(parser: argparse.ArgumentParser) -> None:
 
 def add_sweep_options(parser: argparse.ArgumentParser, rows: str) -> None:
     """Add ``--workers`` and ``--table`` for commands that run several cases."""
-    parser.add_argument("--workers", type=int, default=None, metavar="W",
-                        help="processes for several cases (default: all cores)")
-    parser.add_argument("--table", type=Path, default=None, metavar="CSV",
-                        help=f"also write the table of {rows} to this CSV file")
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="W",
+        help="processes for several cases (default: all cores)",
+    )
+    parser.add_argument(
+        "--table",
+        type=Path,
+        default=None,
+        metavar="CSV",
+        help=f"also write the table of {rows} to this CSV file",
+    )
 
 
 def case_executor(args: argparse.Namespace, cases: int):
@@ -105,8 +121,10 @@ def table_output(args: argparse.Namespace, header: list[str], rows: list[list]) 
     def cell(x) -> str:
         return f"{x:>{width}.10g}" if isinstance(x, float) else f"{str(x):>{width}}"
 
-    return "\n".join(["  ".join(f"{h:>{width}}" for h in header)]
-                     + ["  ".join(cell(x) for x in row) for row in rows])
+    return "\n".join(
+        ["  ".join(f"{h:>{width}}" for h in header)]
+        + ["  ".join(cell(x) for x in row) for row in rows]
+    )
 
 
 def parse_values(text: str) -> list[float]:
@@ -117,15 +135,18 @@ def parse_values(text: str) -> list[float]:
         try:
             numbers = [float(f) for f in fields]
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{part!r} is not a number or a range start:stop:step")
+            raise argparse.ArgumentTypeError(
+                f"{part!r} is not a number or a range start:stop:step"
+            ) from None
         if len(numbers) == 1:
             values.extend(numbers)
         elif len(numbers) == 3 and numbers[2] > 0 and numbers[1] >= numbers[0]:
             count = int(math.floor((numbers[1] - numbers[0]) / numbers[2] + 1e-9)) + 1
             values.extend(numbers[0] + k * numbers[2] for k in range(count))
         else:
-            raise argparse.ArgumentTypeError(f"range {part!r} must be start:stop:step with "
-                                             "step > 0 and stop >= start")
+            raise argparse.ArgumentTypeError(
+                f"range {part!r} must be start:stop:step with step > 0 and stop >= start"
+            )
     return values
 
 
@@ -136,22 +157,50 @@ def _format_table(rows: list[tuple[str, float, str]]) -> str:
 
 # --- tether orbit --------------------------------------------------------------------------------
 
+
 def _configure_orbit(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--theta-m", type=float, default=60.0, metavar="DEG",
-                   help="libration amplitude theta_M before the first cut, deg (default 60)")
-    p.add_argument("--delta", type=float, default=2.0, metavar="DEG",
-                   help="libration angle delta at the first cut, deg (default 2)")
-    p.add_argument("--nu-c", type=float, default=540.0, metavar="DEG",
-                   help="true anomaly of G at the second cut, deg (default 540)")
-    p.add_argument("--order", type=int, default=1, metavar="K",
-                   help="truncation order of the epsilon-expansions in the 'approx' block: 1, 2 or 3 "
-                        "(default 1); the second cut is expanded to order 2 at most, and the order "
-                        "it used is reported as second_cut_order")
-    p.add_argument("--lifetime", action="store_true",
-                   help="add the lifetimes (two-cut, one-cut, G's orbit, ideal) in a 'lifetime' block")
-    p.add_argument("--lifetime-method", choices=("auto", "king-hele", "numerical"), default="auto",
-                   help="King-Hele's Eq. 3, the numerical decay, or auto: King-Hele if every "
-                        "e < 0.02 (default auto)")
+    p.add_argument(
+        "--theta-m",
+        type=float,
+        default=60.0,
+        metavar="DEG",
+        help="libration amplitude theta_M before the first cut, deg (default 60)",
+    )
+    p.add_argument(
+        "--delta",
+        type=float,
+        default=2.0,
+        metavar="DEG",
+        help="libration angle delta at the first cut, deg (default 2)",
+    )
+    p.add_argument(
+        "--nu-c",
+        type=float,
+        default=540.0,
+        metavar="DEG",
+        help="true anomaly of G at the second cut, deg (default 540)",
+    )
+    p.add_argument(
+        "--order",
+        type=int,
+        default=1,
+        metavar="K",
+        help="truncation order of the epsilon-expansions in the 'approx' block: 1, 2 or 3 "
+        "(default 1); the second cut is expanded to order 2 at most, and the order "
+        "it used is reported as second_cut_order",
+    )
+    p.add_argument(
+        "--lifetime",
+        action="store_true",
+        help="add the lifetimes (two-cut, one-cut, G's orbit, ideal) in a 'lifetime' block",
+    )
+    p.add_argument(
+        "--lifetime-method",
+        choices=("auto", "king-hele", "numerical"),
+        default="auto",
+        help="King-Hele's Eq. 3, the numerical decay, or auto: King-Hele if every "
+        "e < 0.02 (default auto)",
+    )
     add_system_options(p)
     add_json_option(p)
 
@@ -172,52 +221,90 @@ def _run_orbit(args: argparse.Namespace) -> tuple[dict, str]:
         "one_cut": single.to_dict(),
         "approx": approx.to_dict(),
     }
-    summary = "\n".join([
-        f"Two-cut injection: m = {system.end_mass_kg:g} kg, theta_M = {args.theta_m:g} deg, "
-        f"delta = {args.delta:g} deg, nu_c = {args.nu_c:g} deg",
-        f"system: OG = {system.og_km:.6g} km, GS = {system.gs_km:.6g} km, "
-        f"epsilon = {system.epsilon:.6g}, beta = {system.beta:.6g}",
-        "orbit of G after the first cut:",
-        _format_table([("a", first.a_km, "km"), ("e", first.e, ""),
-                       ("perigee height", first.h_pg_km, "km"),
-                       ("apogee height", first.h_ag_km, "km")]),
-        "satellite after the second cut:",
-        _format_table([("theta_c", math.degrees(second.theta_c_rad), "deg"),
-                       ("dtheta/dnu at cut", second.dtheta_c, ""),
-                       ("a_s", second.a_s_km, "km"), ("e_s", second.e_s, ""),
-                       ("perigee height", second.h_ps_km, "km"),
-                       ("apogee height", second.h_as_km, "km")]),
-        "satellite after a single cut (baseline):",
-        _format_table([("a", single.a_km, "km"), ("e", single.e, ""),
-                       ("perigee height", single.h_p_km, "km"),
-                       ("apogee height", single.h_a_km, "km")]),
-        f"epsilon-expansion (order {approx.order}; second cut order {approx.second.order}):",
-        _format_table([("G perigee height", approx.first.h_p_km, "km"),
-                       ("G apogee height", approx.first.h_a_km, "km"),
-                       ("satellite perigee height", approx.second.h_p_km, "km"),
-                       ("satellite apogee height", approx.second.h_a_km, "km")]),
-    ])
+    summary = "\n".join(
+        [
+            f"Two-cut injection: m = {system.end_mass_kg:g} kg, theta_M = {args.theta_m:g} deg, "
+            f"delta = {args.delta:g} deg, nu_c = {args.nu_c:g} deg",
+            f"system: OG = {system.og_km:.6g} km, GS = {system.gs_km:.6g} km, "
+            f"epsilon = {system.epsilon:.6g}, beta = {system.beta:.6g}",
+            "orbit of G after the first cut:",
+            _format_table(
+                [
+                    ("a", first.a_km, "km"),
+                    ("e", first.e, ""),
+                    ("perigee height", first.h_pg_km, "km"),
+                    ("apogee height", first.h_ag_km, "km"),
+                ]
+            ),
+            "satellite after the second cut:",
+            _format_table(
+                [
+                    ("theta_c", math.degrees(second.theta_c_rad), "deg"),
+                    ("dtheta/dnu at cut", second.dtheta_c, ""),
+                    ("a_s", second.a_s_km, "km"),
+                    ("e_s", second.e_s, ""),
+                    ("perigee height", second.h_ps_km, "km"),
+                    ("apogee height", second.h_as_km, "km"),
+                ]
+            ),
+            "satellite after a single cut (baseline):",
+            _format_table(
+                [
+                    ("a", single.a_km, "km"),
+                    ("e", single.e, ""),
+                    ("perigee height", single.h_p_km, "km"),
+                    ("apogee height", single.h_a_km, "km"),
+                ]
+            ),
+            f"epsilon-expansion (order {approx.order}; second cut order {approx.second.order}):",
+            _format_table(
+                [
+                    ("G perigee height", approx.first.h_p_km, "km"),
+                    ("G apogee height", approx.first.h_a_km, "km"),
+                    ("satellite perigee height", approx.second.h_p_km, "km"),
+                    ("satellite apogee height", approx.second.h_a_km, "km"),
+                ]
+            ),
+        ]
+    )
     if args.lifetime:
         from .lifetime import injection_lifetimes
 
         lives = injection_lifetimes(second, single, method=args.lifetime_method)
         payload["lifetime"] = lives.to_dict()
-        summary += "\n" + "\n".join([
-            f"lifetime ({lives.method}{'' if lives.valid else ', outside its validity range'}):",
-            _format_table([("two cuts", lives.two_cut.lifetime_days, "days"),
-                           ("one cut", lives.one_cut.lifetime_days, "days"),
-                           ("G's orbit", lives.g_orbit.lifetime_days, "days"),
-                           ("ideal cuts", lives.ideal.lifetime_days, "days")])])
+        summary += "\n" + "\n".join(
+            [
+                f"lifetime ({lives.method}{'' if lives.valid else ', outside its validity range'}):",
+                _format_table(
+                    [
+                        ("two cuts", lives.two_cut.lifetime_days, "days"),
+                        ("one cut", lives.one_cut.lifetime_days, "days"),
+                        ("G's orbit", lives.g_orbit.lifetime_days, "days"),
+                        ("ideal cuts", lives.ideal.lifetime_days, "days"),
+                    ]
+                ),
+            ]
+        )
     return payload, summary
 
 
 # --- tether reproduce ----------------------------------------------------------------------------
 
+
 def _configure_reproduce(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--out", type=Path, default=Path("results"), metavar="DIR",
-                   help="folder to write the figures and tables into (default results/)")
-    p.add_argument("--only", default=None, metavar="NAMES",
-                   help="comma-separated item names to reproduce (default: all; see --list)")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path("results"),
+        metavar="DIR",
+        help="folder to write the figures and tables into (default results/)",
+    )
+    p.add_argument(
+        "--only",
+        default=None,
+        metavar="NAMES",
+        help="comma-separated item names to reproduce (default: all; see --list)",
+    )
     p.add_argument("--list", action="store_true", help="list the items and exit")
     add_json_option(p)
 
@@ -237,9 +324,13 @@ def _run_reproduce(args: argparse.Namespace) -> tuple[dict, str]:
 
 # --- tether derive -------------------------------------------------------------------------------
 
+
 def _configure_derive(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--check", action="store_true",
-                   help="regenerate in memory and fail with a diff if the committed code is stale")
+    p.add_argument(
+        "--check",
+        action="store_true",
+        help="regenerate in memory and fail with a diff if the committed code is stale",
+    )
     add_json_option(p)
 
 
@@ -253,29 +344,47 @@ def _run_derive(args: argparse.Namespace) -> tuple[dict, str]:
         diff = codegen.check()
         if diff:
             sys.stderr.write(diff)
-            raise TetherError(f"the generated code in {codegen.GENERATED_DIR} is stale (diff above): "
-                              "run `tether derive`")
+            raise TetherError(
+                f"the generated code in {codegen.GENERATED_DIR} is stale (diff above): "
+                "run `tether derive`"
+            )
         files, summary = [], f"generated code in {codegen.GENERATED_DIR} is current"
     else:
         files = [str(path) for path in codegen.write()]
         summary = "wrote " + ", ".join(files)
     seconds = time.perf_counter() - start
-    return ({"check": args.check, "files": files, "seconds": seconds},
-            f"{summary} ({seconds:.1f} s)")
+    return (
+        {"check": args.check, "files": files, "seconds": seconds},
+        f"{summary} ({seconds:.1f} s)",
+    )
 
 
 # --- tether stability ----------------------------------------------------------------------------
 
+
 def _configure_stability(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--m", type=parse_values, default=[0.0], metavar="KG",
-                   help="end mass(es) m, kg: a value, a list 0,3,5 or a range 0:15:5 (default 0)")
-    p.add_argument("--theta-m", type=parse_values, default=[55.0], metavar="DEG",
-                   help="libration amplitude(s) theta_M before the first cut (delta = 0), deg "
-                        "(default 55)")
+    p.add_argument(
+        "--m",
+        type=parse_values,
+        default=[0.0],
+        metavar="KG",
+        help="end mass(es) m, kg: a value, a list 0,3,5 or a range 0:15:5 (default 0)",
+    )
+    p.add_argument(
+        "--theta-m",
+        type=parse_values,
+        default=[55.0],
+        metavar="DEG",
+        help="libration amplitude(s) theta_M before the first cut (delta = 0), deg (default 55)",
+    )
     p.add_argument("--orbits", type=int, default=100, metavar="K", help="orbits of G (default 100)")
     p.add_argument("--modes", type=int, default=6, metavar="N", help="transverse modes (default 6)")
-    p.add_argument("--integrator", choices=("auto", "numba", "numpy"), default="auto",
-                   help="compiled DOP853 (numba) or solve_ivp with numpy (default auto)")
+    p.add_argument(
+        "--integrator",
+        choices=("auto", "numba", "numpy"),
+        default="auto",
+        help="compiled DOP853 (numba) or solve_ivp with numpy (default auto)",
+    )
     add_sweep_options(p, "verdicts")
     add_system_options(p, skip=("--m",))
     add_json_option(p)
@@ -287,9 +396,16 @@ def _run_stability(args: argparse.Namespace) -> tuple[dict, str]:
     system = system_from_args(args)
     cases = len(args.m) * len(args.theta_m)
     with case_executor(args, cases) as pool:
-        results = stability_sweep(system, args.m, args.theta_m, executor=pool,
-                                  progress=cases > 1, orbits=args.orbits, n_modes=args.modes,
-                                  integrator=args.integrator)
+        results = stability_sweep(
+            system,
+            args.m,
+            args.theta_m,
+            executor=pool,
+            progress=cases > 1,
+            orbits=args.orbits,
+            n_modes=args.modes,
+            integrator=args.integrator,
+        )
     summary = table_output(args, *stability_table(results))
     payload = results[0].to_dict() if cases == 1 else {"cases": [r.to_dict() for r in results]}
     return payload, summary
@@ -297,12 +413,22 @@ def _run_stability(args: argparse.Namespace) -> tuple[dict, str]:
 
 # --- tether tension-limit ------------------------------------------------------------------------
 
+
 def _configure_tension_limit(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--delta", type=float, default=2.0, metavar="DEG",
-                   help="libration angle delta at the first cut, deg (default 2)")
-    p.add_argument("--orbits", type=int, default=2, metavar="N",
-                   help="orbits of G after the first cut in which the tether must stay taut "
-                        "(default 2)")
+    p.add_argument(
+        "--delta",
+        type=float,
+        default=2.0,
+        metavar="DEG",
+        help="libration angle delta at the first cut, deg (default 2)",
+    )
+    p.add_argument(
+        "--orbits",
+        type=int,
+        default=2,
+        metavar="N",
+        help="orbits of G after the first cut in which the tether must stay taut (default 2)",
+    )
     add_system_options(p)
     add_json_option(p)
 
@@ -313,31 +439,64 @@ def _run_tension_limit(args: argparse.Namespace) -> tuple[dict, str]:
     system = system_from_args(args)
     limit = tension_limit(system, args.delta, 360.0 * args.orbits)
     payload = {**limit.to_dict(), "circular_theta_m_deg": CIRCULAR_TENSION_LIMIT_DEG}
-    summary = (f"tension limit: theta_M = {limit.theta_m_deg:.6f} deg (m = "
-               f"{system.end_mass_kg:g} kg, delta = {args.delta:g} deg, {args.orbits} orbits; "
-               f"G first vanishes at nu = "
-               f"{limit.nu_slack_deg:.2f} deg)\ncircular orbit: arcsin sqrt(5/6) = "
-               f"{CIRCULAR_TENSION_LIMIT_DEG:.6f} deg")
+    summary = (
+        f"tension limit: theta_M = {limit.theta_m_deg:.6f} deg (m = "
+        f"{system.end_mass_kg:g} kg, delta = {args.delta:g} deg, {args.orbits} orbits; "
+        f"G first vanishes at nu = "
+        f"{limit.nu_slack_deg:.2f} deg)\ncircular orbit: arcsin sqrt(5/6) = "
+        f"{CIRCULAR_TENSION_LIMIT_DEG:.6f} deg"
+    )
     return payload, summary
 
 
 # --- tether optimize -----------------------------------------------------------------------------
 
-_OPTIMUM_COLUMNS = ("m_kg", "theta_m_deg", "delta_deg", "nu_c_deg", "lifetime_days",
-                    "one_cut_lifetime_days", "ideal_lifetime_days", "h_ps_km", "h_as_km", "valid")
+_OPTIMUM_COLUMNS = (
+    "m_kg",
+    "theta_m_deg",
+    "delta_deg",
+    "nu_c_deg",
+    "lifetime_days",
+    "one_cut_lifetime_days",
+    "ideal_lifetime_days",
+    "h_ps_km",
+    "h_as_km",
+    "valid",
+)
 
 
 def _configure_optimize(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--m", type=parse_values, default=[0.0], metavar="KG",
-                   help="end mass(es) m, kg: a value, a list 0,3,5 or a range 0:40:1 (default 0)")
-    p.add_argument("--orbits", type=int, default=2, metavar="N",
-                   help="search the second cut over N orbits of G after the first (default 2)")
-    p.add_argument("--theta-m", type=float, default=60.0, metavar="DEG",
-                   help="start theta_M of the search (fixed with --reduced), deg (default 60)")
-    p.add_argument("--delta", type=float, default=2.0, metavar="DEG",
-                   help="start delta of the search (fixed with --reduced), deg (default 2)")
-    p.add_argument("--reduced", action="store_true",
-                   help="hold theta_M and delta fixed and optimise nu_c only")
+    p.add_argument(
+        "--m",
+        type=parse_values,
+        default=[0.0],
+        metavar="KG",
+        help="end mass(es) m, kg: a value, a list 0,3,5 or a range 0:40:1 (default 0)",
+    )
+    p.add_argument(
+        "--orbits",
+        type=int,
+        default=2,
+        metavar="N",
+        help="search the second cut over N orbits of G after the first (default 2)",
+    )
+    p.add_argument(
+        "--theta-m",
+        type=float,
+        default=60.0,
+        metavar="DEG",
+        help="start theta_M of the search (fixed with --reduced), deg (default 60)",
+    )
+    p.add_argument(
+        "--delta",
+        type=float,
+        default=2.0,
+        metavar="DEG",
+        help="start delta of the search (fixed with --reduced), deg (default 2)",
+    )
+    p.add_argument(
+        "--reduced", action="store_true", help="hold theta_M and delta fixed and optimise nu_c only"
+    )
     add_sweep_options(p, "optima")
     add_system_options(p, skip=("--m",))
     add_json_option(p)
@@ -348,8 +507,15 @@ def _run_optimize(args: argparse.Namespace) -> tuple[dict, str]:
 
     system = system_from_args(args)
     with case_executor(args, len(args.m)) as pool:
-        optima = sweep(args.m, system, args.orbits, args.reduced, (args.theta_m, args.delta),
-                       executor=pool, progress=len(args.m) > 1)
+        optima = sweep(
+            args.m,
+            system,
+            args.orbits,
+            args.reduced,
+            (args.theta_m, args.delta),
+            executor=pool,
+            progress=len(args.m) > 1,
+        )
     rows = [[o.to_dict()[k] for k in _OPTIMUM_COLUMNS] for o in optima]
     summary = table_output(args, list(_OPTIMUM_COLUMNS), rows)
     payload = optima[0].to_dict() if len(optima) == 1 else {"optima": [o.to_dict() for o in optima]}
@@ -358,16 +524,36 @@ def _run_optimize(args: argparse.Namespace) -> tuple[dict, str]:
 
 # --- tether eigen --------------------------------------------------------------------------------
 
+
 def _configure_eigen(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--modes", type=int, default=6, metavar="N",
-                   help="number of transverse modes, from lambda_1 (default 6)")
-    p.add_argument("--method", default="spectral", metavar="NAME",
-                   help="eigen-solver: spectral, shooting, legendre, or perturbation (the series in "
-                        "GS/L, m = 0 only) (default spectral)")
-    p.add_argument("--order", type=int, default=3, metavar="K",
-                   help="perturbation only: truncation order in GS/L, 0-8 (default 3)")
-    p.add_argument("--eigenfunctions", type=int, default=None, metavar="K",
-                   help="also sample every eigenfunction (Psi(sigma_S) = 1) at K equally spaced sigma")
+    p.add_argument(
+        "--modes",
+        type=int,
+        default=6,
+        metavar="N",
+        help="number of transverse modes, from lambda_1 (default 6)",
+    )
+    p.add_argument(
+        "--method",
+        default="spectral",
+        metavar="NAME",
+        help="eigen-solver: spectral, shooting, legendre, or perturbation (the series in "
+        "GS/L, m = 0 only) (default spectral)",
+    )
+    p.add_argument(
+        "--order",
+        type=int,
+        default=3,
+        metavar="K",
+        help="perturbation only: truncation order in GS/L, 0-8 (default 3)",
+    )
+    p.add_argument(
+        "--eigenfunctions",
+        type=int,
+        default=None,
+        metavar="K",
+        help="also sample every eigenfunction (Psi(sigma_S) = 1) at K equally spaced sigma",
+    )
     add_system_options(p)
     add_json_option(p)
 
@@ -379,11 +565,14 @@ def _run_eigen(args: argparse.Namespace) -> tuple[dict, str]:
     if args.eigenfunctions is None:
         result = modes = eigenvalues(system, args.modes, args.method, order=args.order)
     else:
-        result = eigenfunctions(system, args.modes, args.method, n_points=args.eigenfunctions,
-                                order=args.order)
+        result = eigenfunctions(
+            system, args.modes, args.method, n_points=args.eigenfunctions, order=args.order
+        )
         modes = result.modes
-    lines = [f"transverse eigenvalues ({modes.method}): m = {system.end_mass_kg:g} kg, "
-             f"M = {system.sat_mass_kg:g} kg, rho*L = {system.tether_mass_kg:g} kg"]
+    lines = [
+        f"transverse eigenvalues ({modes.method}): m = {system.end_mass_kg:g} kg, "
+        f"M = {system.sat_mass_kg:g} kg, rho*L = {system.tether_mass_kg:g} kg"
+    ]
     lines += [f"  lambda_{i} = {value:.15g}" for i, value in enumerate(modes.lambdas, start=1)]
     if args.eigenfunctions is not None:
         lines.append(f"eigenfunctions sampled at {args.eigenfunctions} sigma: see --json")
@@ -392,25 +581,44 @@ def _run_eigen(args: argparse.Namespace) -> tuple[dict, str]:
 
 COMMANDS: dict[str, Command] = {
     "orbit": Command("final orbit of the two-cut injection (exact)", _configure_orbit, _run_orbit),
-    "derive": Command("derive the expansions and write tether_num/_generated (sympy)",
-                      _configure_derive, _run_derive),
-    "stability": Command("stability of the transverse modes over K orbits (Eq. 9)",
-                         _configure_stability, _run_stability),
-    "tension-limit": Command("theta_M at which the tether first goes slack between the cuts",
-                             _configure_tension_limit, _run_tension_limit),
-    "optimize": Command("cut parameters (theta_M, delta, nu_c) of maximum lifetime",
-                        _configure_optimize, _run_optimize),
-    "eigen": Command("eigenvalues (and eigenfunctions) of the tether's transverse modes",
-                     _configure_eigen, _run_eigen),
-    "reproduce": Command("write the paper's figures and tables into a folder",
-                         _configure_reproduce, _run_reproduce),
+    "derive": Command(
+        "derive the expansions and write tether_num/_generated (sympy)",
+        _configure_derive,
+        _run_derive,
+    ),
+    "stability": Command(
+        "stability of the transverse modes over K orbits (Eq. 9)",
+        _configure_stability,
+        _run_stability,
+    ),
+    "tension-limit": Command(
+        "theta_M at which the tether first goes slack between the cuts",
+        _configure_tension_limit,
+        _run_tension_limit,
+    ),
+    "optimize": Command(
+        "cut parameters (theta_M, delta, nu_c) of maximum lifetime",
+        _configure_optimize,
+        _run_optimize,
+    ),
+    "eigen": Command(
+        "eigenvalues (and eigenfunctions) of the tether's transverse modes",
+        _configure_eigen,
+        _run_eigen,
+    ),
+    "reproduce": Command(
+        "write the paper's figures and tables into a folder", _configure_reproduce, _run_reproduce
+    ),
 }
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``tether`` argument parser with every registered subcommand."""
-    parser = _Parser(prog="tether", description="Tether-mediated two-cut slingshot injection "
-                     "with a small end mass: orbits, lifetime, eigenmodes and stability.")
+    parser = _Parser(
+        prog="tether",
+        description="Tether-mediated two-cut slingshot injection "
+        "with a small end mass: orbits, lifetime, eigenmodes and stability.",
+    )
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name, command in COMMANDS.items():
         command.configure(sub.add_parser(name, help=command.help, description=command.help))
@@ -435,8 +643,10 @@ def main(argv: list[str] | None = None) -> int:
         try:
             summary = json.dumps(payload, indent=2, allow_nan=False)
         except ValueError:
-            print(f"tether {args.command}: error: the result contains a non-finite number",
-                  file=sys.stderr)
+            print(
+                f"tether {args.command}: error: the result contains a non-finite number",
+                file=sys.stderr,
+            )
             return EXIT_USAGE
     print(summary)
     return 0

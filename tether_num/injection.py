@@ -1,4 +1,4 @@
-"""The two-cut slingshot injection, computed exactly (SPEC §2–§5).
+"""The two-cut slingshot injection, computed exactly (docs/model.md §2–§5).
 
 The pipeline is ``first_cut → libration → second_cut``:
 
@@ -61,8 +61,10 @@ def pendulum_rate(theta_m_deg: float, delta_deg: float) -> float:
     if not 0.0 <= theta_m_deg < 90.0:
         raise ParameterError(f"theta_m_deg = {theta_m_deg!r} is out of range: allowed [0, 90)")
     if abs(delta_deg) > theta_m_deg:
-        raise ParameterError(f"delta_deg = {delta_deg!r} is out of range: allowed |delta| <= "
-                             f"theta_m = {theta_m_deg!r}")
+        raise ParameterError(
+            f"delta_deg = {delta_deg!r} is out of range: allowed |delta| <= "
+            f"theta_m = {theta_m_deg!r}"
+        )
     sm, sd = math.sin(math.radians(theta_m_deg)), math.sin(math.radians(delta_deg))
     return math.sqrt(3.0) * math.sqrt(max(sm * sm - sd * sd, 0.0))
 
@@ -119,8 +121,12 @@ class Orbit:
 
     def to_dict(self) -> dict:
         """JSON-ready {a_km, e, h_p_km, h_a_km}."""
-        return {"a_km": jsonable(self.a_km), "e": jsonable(self.e),
-                "h_p_km": jsonable(self.h_p_km), "h_a_km": jsonable(self.h_a_km)}
+        return {
+            "a_km": jsonable(self.a_km),
+            "e": jsonable(self.e),
+            "h_p_km": jsonable(self.h_p_km),
+            "h_a_km": jsonable(self.h_a_km),
+        }
 
 
 def _orbit(el: Elements, what: str) -> Orbit:
@@ -194,8 +200,9 @@ class FirstCut:
         }
 
 
-def _first_cut_from_rate(system: TetherSystem, theta_m_deg: float, delta_deg: float,
-                         u: float) -> FirstCut:
+def _first_cut_from_rate(
+    system: TetherSystem, theta_m_deg: float, delta_deg: float, u: float
+) -> FirstCut:
     delta = math.radians(delta_deg)
     r, v = _pendulum_release(system, u, delta, system.og_km)
     el = elements(r, v)
@@ -204,8 +211,9 @@ def _first_cut_from_rate(system: TetherSystem, theta_m_deg: float, delta_deg: fl
     nu_i = float(el.nu)
     nu_dot = orbit.nu_dot_rad_s(nu_i)
     dtheta0 = (system.omega_o_rad_s * (1.0 + u) - nu_dot) / nu_dot
-    return FirstCut(system, theta_m_deg, delta_deg, u, r, v, orbit, nu_i, phi, delta - phi,
-                    float(dtheta0))
+    return FirstCut(
+        system, theta_m_deg, delta_deg, u, r, v, orbit, nu_i, phi, delta - phi, float(dtheta0)
+    )
 
 
 def first_cut(system: TetherSystem, theta_m_deg: float = 60.0, delta_deg: float = 2.0) -> FirstCut:
@@ -263,13 +271,23 @@ def libration_rhs(nu: float, y: np.ndarray, e: float) -> np.ndarray:
     """
     theta, dtheta = y
     kappa = 1.0 + e * np.cos(nu)
-    return np.array([dtheta, (2.0 * e * np.sin(nu) * (1.0 + dtheta)
-                              - 3.0 * np.sin(theta) * np.cos(theta)) / kappa])
+    return np.array(
+        [
+            dtheta,
+            (2.0 * e * np.sin(nu) * (1.0 + dtheta) - 3.0 * np.sin(theta) * np.cos(theta)) / kappa,
+        ]
+    )
 
 
-def integrate_libration(e: float, nu0_rad: float, theta0_rad: float, dtheta0: float,
-                        nu_end_rad: float, rtol: float = LIBRATION_RTOL,
-                        atol: float = LIBRATION_ATOL) -> OdeSolution:
+def integrate_libration(
+    e: float,
+    nu0_rad: float,
+    theta0_rad: float,
+    dtheta0: float,
+    nu_end_rad: float,
+    rtol: float = LIBRATION_RTOL,
+    atol: float = LIBRATION_ATOL,
+) -> OdeSolution:
     """Integrate Eq. 2 from ν_0 to ν_end with DOP853 and return the dense solution.
 
     Parameters
@@ -291,10 +309,20 @@ def integrate_libration(e: float, nu0_rad: float, theta0_rad: float, dtheta0: fl
     if not 0.0 <= e < 1.0:
         raise ParameterError(f"eccentricity e = {e!r} is out of range: allowed [0, 1)")
     if not nu_end_rad > nu0_rad:
-        raise ParameterError(f"the libration must run forward: nu_end = {nu_end_rad!r} rad must "
-                             f"exceed nu_0 = {nu0_rad!r} rad")
-    sol = solve_ivp(libration_rhs, (nu0_rad, nu_end_rad), [theta0_rad, dtheta0], method="DOP853",
-                    rtol=rtol, atol=atol, dense_output=True, args=(e,))
+        raise ParameterError(
+            f"the libration must run forward: nu_end = {nu_end_rad!r} rad must "
+            f"exceed nu_0 = {nu0_rad!r} rad"
+        )
+    sol = solve_ivp(
+        libration_rhs,
+        (nu0_rad, nu_end_rad),
+        [theta0_rad, dtheta0],
+        method="DOP853",
+        rtol=rtol,
+        atol=atol,
+        dense_output=True,
+        args=(e,),
+    )
     if not sol.success:
         raise IntegrationError(f"libration integration failed: {sol.message}")
     return sol.sol
@@ -320,7 +348,8 @@ class Libration:
         if np.any(nu < self.first.nu_i_rad) or np.any(nu > self.nu_end_rad):
             raise ParameterError(
                 f"nu = {np.min(nu):.6g}..{np.max(nu):.6g} rad is outside the integrated span "
-                f"[{self.first.nu_i_rad:.6g}, {self.nu_end_rad:.6g}] rad")
+                f"[{self.first.nu_i_rad:.6g}, {self.nu_end_rad:.6g}] rad"
+            )
         y = self.solution(nu)
         return scalar_or_array(y[0]), scalar_or_array(y[1])
 
@@ -331,8 +360,12 @@ class Libration:
         return {"nu_rad": nu.tolist(), "theta_rad": theta.tolist(), "dtheta": dtheta.tolist()}
 
 
-def libration(first: FirstCut, nu_end_deg: float = DEFAULT_SPAN_DEG, rtol: float = LIBRATION_RTOL,
-              atol: float = LIBRATION_ATOL) -> Libration:
+def libration(
+    first: FirstCut,
+    nu_end_deg: float = DEFAULT_SPAN_DEG,
+    rtol: float = LIBRATION_RTOL,
+    atol: float = LIBRATION_ATOL,
+) -> Libration:
     """Integrate the libration after the first cut, from ν_i to ν_end.
 
     Parameters
@@ -350,10 +383,13 @@ def libration(first: FirstCut, nu_end_deg: float = DEFAULT_SPAN_DEG, rtol: float
     """
     nu_end = math.radians(float(nu_end_deg))
     if not nu_end > first.nu_i_rad:
-        raise ParameterError(f"nu_end_deg = {nu_end_deg!r} must exceed the true anomaly at the first "
-                             f"cut, nu_i = {math.degrees(first.nu_i_rad):.6g} deg")
-    sol = integrate_libration(first.e, first.nu_i_rad, first.theta0_rad, first.dtheta0, nu_end,
-                              rtol, atol)
+        raise ParameterError(
+            f"nu_end_deg = {nu_end_deg!r} must exceed the true anomaly at the first "
+            f"cut, nu_i = {math.degrees(first.nu_i_rad):.6g} deg"
+        )
+    sol = integrate_libration(
+        first.e, first.nu_i_rad, first.theta0_rad, first.dtheta0, nu_end, rtol, atol
+    )
     return Libration(first, nu_end, sol)
 
 
@@ -401,12 +437,26 @@ class SecondCut:
 
     def to_dict(self) -> dict:
         """JSON-ready {nu_c_rad, theta_c_rad, dtheta_c, a_s_km, e_s, h_ps_km, h_as_km}."""
-        return {key: jsonable(getattr(self, key)) for key in
-                ("nu_c_rad", "theta_c_rad", "dtheta_c", "a_s_km", "e_s", "h_ps_km", "h_as_km")}
+        return {
+            key: jsonable(getattr(self, key))
+            for key in (
+                "nu_c_rad",
+                "theta_c_rad",
+                "dtheta_c",
+                "a_s_km",
+                "e_s",
+                "h_ps_km",
+                "h_as_km",
+            )
+        }
 
 
-def release_satellite(first: FirstCut, nu_c_rad: float | np.ndarray, theta_c_rad: float | np.ndarray,
-                      dtheta_c: float | np.ndarray) -> SecondCut:
+def release_satellite(
+    first: FirstCut,
+    nu_c_rad: float | np.ndarray,
+    theta_c_rad: float | np.ndarray,
+    dtheta_c: float | np.ndarray,
+) -> SecondCut:
     """Cut the tether at S when G is at ν_c and the TS at libration state (θ_c, θ'_c).
 
     The satellite's state in G's local frame (radial, along-track) is
@@ -414,21 +464,30 @@ def release_satellite(first: FirstCut, nu_c_rad: float | np.ndarray, theta_c_rad
     v_S = ν̇(ν_c)(1 + θ'_c) GS (−sin θ_c, cos θ_c) + n a (e sin ν_c, 1 + e cos ν_c)/sqrt(1 − e²).
     Broadcasts over array arguments.
     """
-    nu, th, dth = np.broadcast_arrays(*(np.asarray(x, dtype=float)
-                                        for x in (nu_c_rad, theta_c_rad, dtheta_c)))
+    nu, th, dth = np.broadcast_arrays(
+        *(np.asarray(x, dtype=float) for x in (nu_c_rad, theta_c_rad, dtheta_c))
+    )
     gs, e = first.system.gs_km, first.e
     radius = first.orbit.radius_km(nu)
     spin = first.orbit.nu_dot_rad_s(nu) * (1.0 + dth) * gs
     speed = first.orbit.mean_motion_rad_s * first.a_km / math.sqrt(1.0 - e * e)
     r = np.stack([radius + gs * np.cos(th), gs * np.sin(th)], axis=-1)
-    v = np.stack([-spin * np.sin(th) + speed * e * np.sin(nu),
-                  spin * np.cos(th) + speed * (1.0 + e * np.cos(nu))], axis=-1)
+    v = np.stack(
+        [
+            -spin * np.sin(th) + speed * e * np.sin(nu),
+            spin * np.cos(th) + speed * (1.0 + e * np.cos(nu)),
+        ],
+        axis=-1,
+    )
     orbit = _orbit(elements(r, v), "the satellite after the second cut")
-    return SecondCut(first, scalar_or_array(nu), scalar_or_array(th), scalar_or_array(dth), orbit, r, v)
+    return SecondCut(
+        first, scalar_or_array(nu), scalar_or_array(th), scalar_or_array(dth), orbit, r, v
+    )
 
 
-def second_cut(first: FirstCut, nu_c_deg: float | np.ndarray,
-               libration_solution: Libration | None = None) -> SecondCut:
+def second_cut(
+    first: FirstCut, nu_c_deg: float | np.ndarray, libration_solution: Libration | None = None
+) -> SecondCut:
     """Cut the tether at S at true anomaly ν_c: the satellite's final orbit.
 
     Parameters
@@ -448,9 +507,11 @@ def second_cut(first: FirstCut, nu_c_deg: float | np.ndarray,
     if nu_c.size == 0 or not np.all(np.isfinite(nu_c)):
         raise ParameterError(f"nu_c_deg must be finite numbers, got {nu_c_deg!r}")
     if np.any(nu_c <= first.nu_i_rad):
-        raise ParameterError(f"nu_c = {np.degrees(np.min(nu_c)):.6g} deg is out of range: the second "
-                             f"cut must come after the first, nu_c > nu_i = "
-                             f"{math.degrees(first.nu_i_rad):.6g} deg")
+        raise ParameterError(
+            f"nu_c = {np.degrees(np.min(nu_c)):.6g} deg is out of range: the second "
+            f"cut must come after the first, nu_c > nu_i = "
+            f"{math.degrees(first.nu_i_rad):.6g} deg"
+        )
     if libration_solution is None:
         libration_solution = libration(first, math.degrees(float(np.max(nu_c))))
     elif libration_solution.first is not first:
@@ -481,13 +542,20 @@ class IdealCut:
         """First-order height gains of the 14L rule, km: Δh_pg = OG, Δh_ag = (7+4√3) OG,
         Δh_ps = OG + (7+4√3) GS, Δh_as = (7+4√3) OG + GS."""
         og, gs = self.first.system.og_km, self.first.system.gs_km
-        return {"dh_pg_km": og, "dh_ag_km": FOURTEEN_L * og,
-                "dh_ps_km": og + FOURTEEN_L * gs, "dh_as_km": FOURTEEN_L * og + gs}
+        return {
+            "dh_pg_km": og,
+            "dh_ag_km": FOURTEEN_L * og,
+            "dh_ps_km": og + FOURTEEN_L * gs,
+            "dh_as_km": FOURTEEN_L * og + gs,
+        }
 
     def to_dict(self) -> dict:
         """JSON-ready exact ideal orbits and the 14L-rule gains."""
-        return {"first_cut": self.first.to_dict(), "second_cut": self.second.to_dict(),
-                "rule": self.rule()}
+        return {
+            "first_cut": self.first.to_dict(),
+            "second_cut": self.second.to_dict(),
+            "rule": self.rule(),
+        }
 
 
 def ideal_cut(system: TetherSystem) -> IdealCut:

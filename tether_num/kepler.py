@@ -86,8 +86,9 @@ def elements(r: np.ndarray, v: np.ndarray, mu: float = MU_KM3_S2) -> Elements:
     sense = np.sign(h)
     cross = e_vec[..., 0] * r[..., 1] - e_vec[..., 1] * r[..., 0]
     dot = e_vec[..., 0] * r[..., 0] + e_vec[..., 1] * r[..., 1]
-    nu = np.where(e > CIRCULAR_E, np.arctan2(sense * cross, dot),
-                  np.arctan2(sense * r[..., 1], r[..., 0]))
+    nu = np.where(
+        e > CIRCULAR_E, np.arctan2(sense * cross, dot), np.arctan2(sense * r[..., 1], r[..., 0])
+    )
     if np.any(e >= 1):
         raise OrbitError(f"the orbit is not elliptic: e = {np.max(e):.6g} >= 1")
     return Elements(a=a, e=e, e_vec=e_vec, nu=nu, h=h)
@@ -97,5 +98,7 @@ def check_above_surface(el: Elements, what: str) -> None:
     """Raise :class:`OrbitError` if the perigee of ``el`` (in km) is below the Earth's surface."""
     rp = np.min(el.r_perigee)
     if rp <= R_E_KM:
-        raise OrbitError(f"the perigee of {what} is below the Earth's surface: "
-                         f"h_p = {rp - R_E_KM:.6g} km (must be > 0)")
+        raise OrbitError(
+            f"the perigee of {what} is below the Earth's surface: "
+            f"h_p = {rp - R_E_KM:.6g} km (must be > 0)"
+        )

@@ -1,4 +1,4 @@
-"""Orbital lifetime of the satellite under atmospheric drag (SPEC §6).
+"""Orbital lifetime of the satellite under atmospheric drag (docs/model.md §6).
 
 Two methods, the same physics: tangential drag f = ½ δ_a ρ v² opposing the velocity relative to a
 rotating atmosphere, with the drag parameter
@@ -56,8 +56,9 @@ ECCENTRIC_ANOMALY_INTERVALS = 256
 Method = Literal["king-hele", "numerical", "auto"]
 
 
-def drag_parameter_km2_kg(a_km: ArrayLike, ballistic_kg_m2: float,
-                          inclination_deg: float) -> np.ndarray:
+def drag_parameter_km2_kg(
+    a_km: ArrayLike, ballistic_kg_m2: float, inclination_deg: float
+) -> np.ndarray:
     """Drag parameter δ_a with the atmospheric rotation factor, km²/kg.
 
     Parameters
@@ -78,12 +79,19 @@ def drag_parameter_km2_kg(a_km: ArrayLike, ballistic_kg_m2: float,
         raise ParameterError(f"ballistic_kg_m2 = {ballistic_kg_m2!r} is out of range: allowed > 0")
     area_per_mass_km2_kg = 1.0 / (ballistic_kg_m2 * 1e6)
     n = np.sqrt(MU_KM3_S2 / np.asarray(a_km, dtype=float) ** 3)
-    return area_per_mass_km2_kg * (1.0 - math.cos(math.radians(inclination_deg)) * OMEGA_E_RAD_S
-                                   / n) ** 2
+    return (
+        area_per_mass_km2_kg
+        * (1.0 - math.cos(math.radians(inclination_deg)) * OMEGA_E_RAD_S / n) ** 2
+    )
 
 
-def king_hele_s(a_km: ArrayLike, e: ArrayLike, density_kg_km3: ArrayLike,
-                scale_height_km: ArrayLike, drag_km2_kg: ArrayLike) -> np.ndarray:
+def king_hele_s(
+    a_km: ArrayLike,
+    e: ArrayLike,
+    density_kg_km3: ArrayLike,
+    scale_height_km: ArrayLike,
+    drag_km2_kg: ArrayLike,
+) -> np.ndarray:
     """King-Hele's lifetime, Eq. 3, in seconds (no checks; broadcasts).
 
     t_L = H e^z I_0 {1 + 2e I_1/I_0 − 9ez/40 + H/2a} / (δ_a ρ_p sqrt(μa) [I_0 − I_2][I_0 + 2e I_1]),
@@ -104,8 +112,18 @@ def king_hele_s(a_km: ArrayLike, e: ArrayLike, density_kg_km3: ArrayLike,
     z = a * e / H
     i0, i1, i2 = ive(0, z), ive(1, z), ive(2, z)
     bracket = 1.0 + 2.0 * e * i1 / i0 - 9.0 * e * z / 40.0 + H / (2.0 * a)
-    return (H * i0 * bracket / (drag_km2_kg * np.asarray(density_kg_km3) * np.sqrt(MU_KM3_S2 * a)
-                                * (i0 - i2) * (i0 + 2.0 * e * i1)))
+    return (
+        H
+        * i0
+        * bracket
+        / (
+            drag_km2_kg
+            * np.asarray(density_kg_km3)
+            * np.sqrt(MU_KM3_S2 * a)
+            * (i0 - i2)
+            * (i0 + 2.0 * e * i1)
+        )
+    )
 
 
 @dataclass(frozen=True)
@@ -139,42 +157,65 @@ class Lifetime:
 
 
 def _checked_elements(orbit: Orbit) -> tuple[np.ndarray, np.ndarray]:
-    a, e = np.broadcast_arrays(np.asarray(orbit.a_km, dtype=float),
-                               np.asarray(orbit.e, dtype=float))
+    a, e = np.broadcast_arrays(
+        np.asarray(orbit.a_km, dtype=float), np.asarray(orbit.e, dtype=float)
+    )
     if not (np.all(np.isfinite(a)) and np.all(np.isfinite(e))):
         raise OrbitError("orbital elements must be finite numbers")
     if np.any((e < 0) | (e >= 1)):
-        raise OrbitError(f"eccentricity e = {e[(e < 0) | (e >= 1)].flat[0]!r} is out of range: "
-                         f"allowed [0, 1) (elliptic orbit)")
+        raise OrbitError(
+            f"eccentricity e = {e[(e < 0) | (e >= 1)].flat[0]!r} is out of range: "
+            f"allowed [0, 1) (elliptic orbit)"
+        )
     if np.any(a * (1.0 - e) <= R_E_KM):
-        raise OrbitError(f"perigee height {np.min(a * (1.0 - e)) - R_E_KM:.6g} km is below the "
-                         f"Earth's surface: allowed > 0")
+        raise OrbitError(
+            f"perigee height {np.min(a * (1.0 - e)) - R_E_KM:.6g} km is below the "
+            f"Earth's surface: allowed > 0"
+        )
     return a, e
 
 
-def _validity(h_p: np.ndarray, e: np.ndarray, atmosphere: Atmosphere, reentry_height_km: float,
-              max_e: float, warn: bool = True) -> tuple[np.ndarray, np.ndarray]:
+def _validity(
+    h_p: np.ndarray,
+    e: np.ndarray,
+    atmosphere: Atmosphere,
+    reentry_height_km: float,
+    max_e: float,
+    warn: bool = True,
+) -> tuple[np.ndarray, np.ndarray]:
     """(alive, valid) masks; if ``warn``, warn once, naming what is out of range."""
     alive = h_p > reentry_height_km
     in_range = heights_in_range(atmosphere, h_p)
     low_e = e < max_e
     problems = []
     if not np.all(alive):
-        problems.append(f"perigee {height_span(h_p[~alive])} at or below the re-entry height "
-                        f"{reentry_height_km:.6g} km (lifetime 0)")
+        problems.append(
+            f"perigee {height_span(h_p[~alive])} at or below the re-entry height "
+            f"{reentry_height_km:.6g} km (lifetime 0)"
+        )
     if not np.all(in_range | ~alive):
-        problems.append(f"perigee {height_span(h_p[~in_range & alive])} outside the atmosphere "
-                        f"range [{atmosphere.h_min_km:.6g}, {atmosphere.h_max_km:.6g}] km")
+        problems.append(
+            f"perigee {height_span(h_p[~in_range & alive])} outside the atmosphere "
+            f"range [{atmosphere.h_min_km:.6g}, {atmosphere.h_max_km:.6g}] km"
+        )
     if not np.all(low_e):
         problems.append(f"e = {np.max(e):.6g} beyond King-Hele's range e < {max_e:g}")
     if problems and warn:
-        warnings.warn("lifetime outside its validity range: " + "; ".join(problems),
-                      ValidityWarning, stacklevel=3)
+        warnings.warn(
+            "lifetime outside its validity range: " + "; ".join(problems),
+            ValidityWarning,
+            stacklevel=3,
+        )
     return alive, alive & in_range & low_e
 
 
-def king_hele(orbit: Orbit, system: TetherSystem, atmosphere: Atmosphere | None = None,
-              reentry_height_km: float = REENTRY_HEIGHT_KM, warn: bool = True) -> Lifetime:
+def king_hele(
+    orbit: Orbit,
+    system: TetherSystem,
+    atmosphere: Atmosphere | None = None,
+    reentry_height_km: float = REENTRY_HEIGHT_KM,
+    warn: bool = True,
+) -> Lifetime:
     """King-Hele's lifetime (Eq. 3) of the satellite of ``system`` on ``orbit`` (vectorised).
 
     ρ_p and the density scale height H are the atmosphere's values at the perigee height.
@@ -214,8 +255,12 @@ def king_hele(orbit: Orbit, system: TetherSystem, atmosphere: Atmosphere | None 
     alive, valid = _validity(h_p, e, atmosphere, reentry_height_km, KING_HELE_MAX_E, warn)
     t = king_hele_s(a, e, atmosphere.density_kg_km3(h_p), atmosphere.scale_height_km(h_p), drag)
     t = np.where(alive, np.maximum(t, 0.0), 0.0)
-    return Lifetime(scalar_or_array(t), Orbit(scalar_or_array(a), scalar_or_array(e)),
-                    "king-hele", scalar_or_array(valid))
+    return Lifetime(
+        scalar_or_array(t),
+        Orbit(scalar_or_array(a), scalar_or_array(e)),
+        "king-hele",
+        scalar_or_array(valid),
+    )
 
 
 @dataclass(frozen=True)
@@ -241,13 +286,19 @@ class Decay:
     def to_dict(self) -> dict:
         """JSON-ready lifetime plus the history {t_days, h_p_km, h_a_km}."""
         history = Orbit(self.a_km, self.e)
-        return {**self.lifetime.to_dict(),
-                "history": {"t_days": (self.t_s / SECONDS_PER_DAY).tolist(),
-                            "h_p_km": history.h_p_km.tolist(), "h_a_km": history.h_a_km.tolist()}}
+        return {
+            **self.lifetime.to_dict(),
+            "history": {
+                "t_days": (self.t_s / SECONDS_PER_DAY).tolist(),
+                "h_p_km": history.h_p_km.tolist(),
+                "h_a_km": history.h_a_km.tolist(),
+            },
+        }
 
 
-def orbit_mean_rates(a_km: float, e: float, atmosphere: Atmosphere,
-                     drag_km2_kg: float) -> tuple[float, float]:
+def orbit_mean_rates(
+    a_km: float, e: float, atmosphere: Atmosphere, drag_km2_kg: float
+) -> tuple[float, float]:
     """Orbit-averaged drag rates (da/dt in km/s, de/dt in 1/s) of Gauss's equations.
 
     Means over the eccentric anomaly by the trapezoidal rule on [0, π] (the integrands are even
@@ -261,12 +312,19 @@ def orbit_mean_rates(a_km: float, e: float, atmosphere: Atmosphere,
     root_q = np.sqrt((1.0 + e * cos_e) / (1.0 - e * cos_e))
     mean_a = np.dot(weights, rho * (1.0 + e * cos_e) * root_q)
     mean_e = np.dot(weights, rho * cos_e * root_q)
-    return (-drag_km2_kg * math.sqrt(MU_KM3_S2 * a_km) * mean_a,
-            -drag_km2_kg * (1.0 - e * e) * math.sqrt(MU_KM3_S2 / a_km) * mean_e)
+    return (
+        -drag_km2_kg * math.sqrt(MU_KM3_S2 * a_km) * mean_a,
+        -drag_km2_kg * (1.0 - e * e) * math.sqrt(MU_KM3_S2 / a_km) * mean_e,
+    )
 
 
-def decay(orbit: Orbit, system: TetherSystem, atmosphere: Atmosphere | None = None,
-          reentry_height_km: float = REENTRY_HEIGHT_KM, rtol: float = 1e-10) -> Decay:
+def decay(
+    orbit: Orbit,
+    system: TetherSystem,
+    atmosphere: Atmosphere | None = None,
+    reentry_height_km: float = REENTRY_HEIGHT_KM,
+    rtol: float = 1e-10,
+) -> Decay:
     """Integrate the orbit-averaged decay until the perigee reaches the re-entry height.
 
     The state (t, e) is integrated against the falling semimajor axis with
@@ -293,12 +351,17 @@ def decay(orbit: Orbit, system: TetherSystem, atmosphere: Atmosphere | None = No
     """
     atmosphere = atmosphere or ExponentialAtmosphere(system.exospheric_temperature_K)
     a, e = (float(x) for x in _checked_elements(orbit))
-    alive, valid = _validity(np.asarray(a * (1.0 - e) - R_E_KM), np.asarray(e), atmosphere,
-                             reentry_height_km, math.inf)
+    alive, valid = _validity(
+        np.asarray(a * (1.0 - e) - R_E_KM), np.asarray(e), atmosphere, reentry_height_km, math.inf
+    )
     r_reentry = R_E_KM + reentry_height_km
     if not alive:
-        return Decay(Lifetime(0.0, Orbit(a, e), "numerical", False), np.zeros(1), np.array([a]),
-                     np.array([e]))
+        return Decay(
+            Lifetime(0.0, Orbit(a, e), "numerical", False),
+            np.zeros(1),
+            np.array([a]),
+            np.array([e]),
+        )
 
     def rhs(a_km: float, y: np.ndarray) -> list[float]:
         ecc = max(y[1], 0.0)
@@ -310,8 +373,15 @@ def decay(orbit: Orbit, system: TetherSystem, atmosphere: Atmosphere | None = No
         return a_km * (1.0 - y[1]) - r_reentry
 
     reentry.terminal, reentry.direction = True, -1
-    sol = solve_ivp(rhs, (a, r_reentry), [0.0, e], method="DOP853", rtol=rtol,
-                    atol=[1e-6, 1e-14], events=reentry)
+    sol = solve_ivp(
+        rhs,
+        (a, r_reentry),
+        [0.0, e],
+        method="DOP853",
+        rtol=rtol,
+        atol=[1e-6, 1e-14],
+        events=reentry,
+    )
     if sol.status < 0:
         raise IntegrationError(f"decay integration failed: {sol.message}")
     t, ecc = sol.y[0], np.maximum(sol.y[1], 0.0)
@@ -319,8 +389,13 @@ def decay(orbit: Orbit, system: TetherSystem, atmosphere: Atmosphere | None = No
     return Decay(life, t, sol.t, ecc)
 
 
-def lifetime(orbit: Orbit, system: TetherSystem, atmosphere: Atmosphere | None = None,
-             method: Method = "auto", reentry_height_km: float = REENTRY_HEIGHT_KM) -> Lifetime:
+def lifetime(
+    orbit: Orbit,
+    system: TetherSystem,
+    atmosphere: Atmosphere | None = None,
+    method: Method = "auto",
+    reentry_height_km: float = REENTRY_HEIGHT_KM,
+) -> Lifetime:
     """Lifetime by the chosen method.
 
     ``"king-hele"`` is Eq. 3 (the paper's method), ``"numerical"`` the decay integration (per orbit
@@ -337,12 +412,18 @@ def lifetime(orbit: Orbit, system: TetherSystem, atmosphere: Atmosphere | None =
     if method == "king-hele":
         return king_hele(orbit, system, atmosphere, reentry_height_km)
     a, e = _checked_elements(orbit)
-    runs = [decay(Orbit(float(ai), float(ei)), system, atmosphere, reentry_height_km).lifetime
-            for ai, ei in zip(a.ravel(), e.ravel())]
+    runs = [
+        decay(Orbit(float(ai), float(ei)), system, atmosphere, reentry_height_km).lifetime
+        for ai, ei in zip(a.ravel(), e.ravel())
+    ]
     if a.ndim == 0:
         return runs[0]
-    return Lifetime(np.reshape([r.lifetime_s for r in runs], a.shape), Orbit(a, e), "numerical",
-                    np.reshape([r.valid for r in runs], a.shape))
+    return Lifetime(
+        np.reshape([r.lifetime_s for r in runs], a.shape),
+        Orbit(a, e),
+        "numerical",
+        np.reshape([r.valid for r in runs], a.shape),
+    )
 
 
 @dataclass(frozen=True)
@@ -354,7 +435,7 @@ class InjectionLifetimes:
     two_cut : the satellite after the second cut.
     one_cut : the satellite released alone at the first cut (baseline).
     g_orbit : a satellite left on G's orbit (no second cut).
-    ideal : the satellite after the ideal cuts (SPEC §5).
+    ideal : the satellite after the ideal cuts (docs/model.md §5).
     """
 
     two_cut: Lifetime
@@ -370,21 +451,28 @@ class InjectionLifetimes:
     @property
     def valid(self) -> bool:
         """True if all four lifetimes are within their validity ranges."""
-        return all(bool(np.all(x.valid)) for x in (self.two_cut, self.one_cut, self.g_orbit,
-                                                   self.ideal))
+        return all(
+            bool(np.all(x.valid)) for x in (self.two_cut, self.one_cut, self.g_orbit, self.ideal)
+        )
 
     def to_dict(self) -> dict:
         """JSON-ready {two_cut_days, one_cut_days, g_orbit_days, ideal_days, method, valid}."""
-        return {"two_cut_days": float(self.two_cut.lifetime_days),
-                "one_cut_days": float(self.one_cut.lifetime_days),
-                "g_orbit_days": float(self.g_orbit.lifetime_days),
-                "ideal_days": float(self.ideal.lifetime_days),
-                "method": self.method, "valid": self.valid}
+        return {
+            "two_cut_days": float(self.two_cut.lifetime_days),
+            "one_cut_days": float(self.one_cut.lifetime_days),
+            "g_orbit_days": float(self.g_orbit.lifetime_days),
+            "ideal_days": float(self.ideal.lifetime_days),
+            "method": self.method,
+            "valid": self.valid,
+        }
 
 
-def injection_lifetimes(second: SecondCut, one_cut_orbit: Orbit,
-                        atmosphere: Atmosphere | None = None,
-                        method: Method = "auto") -> InjectionLifetimes:
+def injection_lifetimes(
+    second: SecondCut,
+    one_cut_orbit: Orbit,
+    atmosphere: Atmosphere | None = None,
+    method: Method = "auto",
+) -> InjectionLifetimes:
     """Lifetimes after a two-cut injection, of its one-cut baseline, of G's orbit and of the ideal.
 
     Parameters
@@ -401,6 +489,5 @@ def injection_lifetimes(second: SecondCut, one_cut_orbit: Orbit,
     system = second.first.system
     orbits = (second.orbit, one_cut_orbit, second.first.orbit, ideal_cut(system).second.orbit)
     if method == "auto":
-        method = ("king-hele" if all(float(o.e) < KING_HELE_MAX_E for o in orbits)
-                  else "numerical")
+        method = "king-hele" if all(float(o.e) < KING_HELE_MAX_E for o in orbits) else "numerical"
     return InjectionLifetimes(*(lifetime(o, system, atmosphere, method) for o in orbits))

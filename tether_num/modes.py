@@ -1,4 +1,4 @@
-"""Transverse eigenmodes of the tether: a Sturm–Liouville problem with end masses (SPEC §9).
+"""Transverse eigenmodes of the tether: a Sturm–Liouville problem with end masses (docs/model.md §9).
 
 The space part Ψ(σ) of a transverse oscillation (in plane or out of plane) solves
 
@@ -57,6 +57,7 @@ from .perturbation import DEFAULT_ORDER as PERTURBATION_ORDER
 from .perturbation import perturbation_eigenvalues, perturbation_modes
 from .system import TetherSystem
 from .tension import mass_ratios, sigma_eq2, tether_abscissa
+from .validation import check_choice, check_integer, check_number
 
 METHODS = ("spectral", "shooting", "legendre")
 """The eigen-solvers, by name."""
@@ -101,6 +102,7 @@ DEGREE_STEP = 1.0 / 32.0
 
 # --- the problem ---------------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class _ModeProblem:
     """Coefficients of the eigenproblem: the ends, the end-mass ratios and σ_eq²."""
@@ -116,11 +118,15 @@ class _ModeProblem:
         sat_ratio, end_ratio = mass_ratios(system)
         low, high = MASS_RATIO_RANGE
         if not low <= sat_ratio <= high:
-            raise ParameterError(f"sat_mass_kg/tether_mass_kg = {sat_ratio!r} is out of range: "
-                                 f"the eigen-solvers allow [{low:g}, {high:g}]")
+            raise ParameterError(
+                f"sat_mass_kg/tether_mass_kg = {sat_ratio!r} is out of range: "
+                f"the eigen-solvers allow [{low:g}, {high:g}]"
+            )
         if end_ratio > high:
-            raise ParameterError(f"end_mass_kg/tether_mass_kg = {end_ratio!r} is out of range: "
-                                 f"the eigen-solvers allow [0, {high:g}]")
+            raise ParameterError(
+                f"end_mass_kg/tether_mass_kg = {end_ratio!r} is out of range: "
+                f"the eigen-solvers allow [0, {high:g}]"
+            )
         return cls(system.sigma_s, system.sigma_b, sat_ratio, end_ratio, sigma_eq2(system))
 
     @property
@@ -137,8 +143,10 @@ class _ModeProblem:
 
         Written 2P(σ_end)/(σ_eq + |σ_end|), free of cancellation (the second is 0 for a free end).
         """
-        return (2.0 * self.sat_ratio * self.sigma_s / (self.sigma_eq + self.sigma_s),
-                2.0 * self.end_ratio * abs(self.sigma_b) / (self.sigma_eq - self.sigma_b))
+        return (
+            2.0 * self.sat_ratio * self.sigma_s / (self.sigma_eq + self.sigma_s),
+            2.0 * self.end_ratio * abs(self.sigma_b) / (self.sigma_eq - self.sigma_b),
+        )
 
     def tension(self, sigma):
         """P(σ) of :func:`tether_num.tension.tension_distribution`, unchecked, for inner loops."""
@@ -153,27 +161,16 @@ class _ModeProblem:
         return 1.05 * 0.5 * self.sigma_eq2 * (n_modes * math.pi) ** 2
 
 
-def _check_integer(name: str, value, low: int, high: int | None = None) -> int:
-    """``value`` as an int if it is an integer in [low, high]; else a ParameterError naming it."""
-    if (isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low
-            or (high is not None and value > high)):
-        allowed = f">= {low}" if high is None else f"in [{low}, {high}]"
-        raise ParameterError(f"{name} = {value!r} is out of range: allowed integers {allowed}")
-    return int(value)
-
-
 def _check_count(n_modes: int) -> int:
-    return _check_integer("n_modes", n_modes, 1)
+    return check_integer("n_modes", n_modes, 1)
 
 
 def _check_method(method: str) -> str:
-    if method not in METHODS + APPROXIMATIONS:
-        raise ParameterError(f"method = {method!r} is unknown: allowed "
-                             f"{', '.join(METHODS + APPROXIMATIONS)}")
-    return method
+    return check_choice("method", method, METHODS + APPROXIMATIONS)
 
 
 # --- the modal inner product ---------------------------------------------------------------------
+
 
 def inner_product_rule(system: TetherSystem, n_quad: int = 64) -> tuple[NDArray, NDArray]:
     """Nodes and weights of the modal inner product ⟨f, g⟩ = Σ_k w_k f(σ_k) g(σ_k).
@@ -193,7 +190,7 @@ def inner_product_rule(system: TetherSystem, n_quad: int = 64) -> tuple[NDArray,
     (ndarray, ndarray)
         Nodes σ_k (units of L) and weights w_k (units of L, i.e. of ρL).
     """
-    return _inner_product_rule(_ModeProblem.of(system), _check_integer("n_quad", n_quad, 1))
+    return _inner_product_rule(_ModeProblem.of(system), check_integer("n_quad", n_quad, 1))
 
 
 @lru_cache(maxsize=32)
@@ -205,12 +202,15 @@ def _gauss_legendre(n_quad: int) -> tuple[NDArray, NDArray]:
 def _inner_product_rule(problem: _ModeProblem, n_quad: int) -> tuple[NDArray, NDArray]:
     t, w = _gauss_legendre(n_quad)
     sigma = problem.sigma_b + 0.5 * (t + 1.0)
-    return (np.concatenate([sigma, [problem.sigma_s, problem.sigma_b]]),
-            np.concatenate([0.5 * w, [problem.sat_ratio, problem.end_ratio]]))
+    return (
+        np.concatenate([sigma, [problem.sigma_s, problem.sigma_b]]),
+        np.concatenate([0.5 * w, [problem.sat_ratio, problem.end_ratio]]),
+    )
 
 
-def gram_matrix(system: TetherSystem, n_modes: int, method: str = "spectral",
-                n_quad: int = 64, **options) -> NDArray[np.float64]:
+def gram_matrix(
+    system: TetherSystem, n_modes: int, method: str = "spectral", n_quad: int = 64, **options
+) -> NDArray[np.float64]:
     """Modal inner products G_ij = ⟨Ψ_i, Ψ_j⟩ of the first eigenfunctions (orthogonality check).
 
     Parameters
@@ -237,6 +237,7 @@ def gram_matrix(system: TetherSystem, n_modes: int, method: str = "spectral",
 
 
 # --- spectral: Legendre Galerkin -----------------------------------------------------------------
+
 
 def convergence_factor(system: TetherSystem) -> float:
     """Predicted error factor per polynomial degree of the spectral eigenvalues, ρ⁻².
@@ -287,7 +288,7 @@ def _legendre_basis(degree: int) -> tuple[NDArray, NDArray]:
     """
     t = np.concatenate([_gauss_legendre(degree + 2)[0], [1.0, -1.0]])
     basis = legendre_series.legvander(t, degree)
-    derivative = legendre_series.legder(np.eye(degree + 1))           # coefficients of P_k'
+    derivative = legendre_series.legder(np.eye(degree + 1))  # coefficients of P_k'
     slope = 2.0 * legendre_series.legvander(t, degree - 1) @ derivative
     return basis, slope
 
@@ -299,23 +300,24 @@ def _galerkin(problem: _ModeProblem, n_modes: int, degree: int) -> tuple[NDArray
     wanted modes are then the largest θ, which a dense solver gets to full relative precision,
     whereas the direct pencil loses ε times its largest eigenvalue (∝ N⁴) in every λ.
     """
-    sigma, weight = _inner_product_rule(problem, degree + 2)   # exact for all products below
+    sigma, weight = _inner_product_rule(problem, degree + 2)  # exact for all products below
     basis, slope = _legendre_basis(degree)
-    interior = slice(0, -2)                                        # the end nodes only carry mass
+    interior = slice(0, -2)  # the end nodes only carry mass
     stiffness = (slope[interior].T * (problem.tension(sigma) * weight)[interior]) @ slope[interior]
     mass = (basis.T * weight) @ basis
     theta, vectors = eigh(mass, stiffness + mass, subset_by_index=[degree - n_modes, degree - 1])
-    return 1.0 / theta[::-1] - 1.0, vectors[:, ::-1]            # θ = 1 (the translation) left out
+    return 1.0 / theta[::-1] - 1.0, vectors[:, ::-1]  # θ = 1 (the translation) left out
 
 
 def _check_degree(degree: int | None, problem: _ModeProblem, n_modes: int) -> int:
     if degree is None:
         return _automatic_degree(problem, n_modes)
-    return _check_integer("degree", degree, n_modes)
+    return check_integer("degree", degree, n_modes)
 
 
-def spectral_eigenvalues(system: TetherSystem, n_modes: int,
-                         degree: int | None = None) -> NDArray[np.float64]:
+def spectral_eigenvalues(
+    system: TetherSystem, n_modes: int, degree: int | None = None
+) -> NDArray[np.float64]:
     """λ_1…λ_n by the Legendre–Galerkin method of polynomial degree ``degree``.
 
     Ritz values: each is an upper bound of the exact eigenvalue, with an error decreasing like
@@ -331,7 +333,7 @@ def _spectral_modes(problem, n_modes, sigma, degree):
     lambdas, coefficients = _galerkin(problem, n_modes, degree)
     t = 2.0 * (sigma - problem.sigma_b) - 1.0
     psi = (legendre_series.legvander(t, degree) @ coefficients).T
-    return lambdas, psi / coefficients.sum(axis=0)[:, None]       # P_k(1) = 1: Ψ(σ_S) = Σ c_k
+    return lambdas, psi / coefficients.sum(axis=0)[:, None]  # P_k(1) = 1: Ψ(σ_S) = Σ c_k
 
 
 # --- shooting: Prüfer angle from both ends -------------------------------------------------------
@@ -343,6 +345,7 @@ def _spectral_modes(problem, n_modes, sigma, degree):
 # to that end's singular point, v = ln(σ_eq − σ) from S and u = ln(σ_eq + σ) from B. With the
 # distance e = e^v or e^u, P = ½ e (2σ_eq − e) and dτ = ±e dv, so e dφ/dτ stays bounded. Each leg
 # runs away from its end, which keeps it well conditioned; both run side by side in one call.
+
 
 def _pruefer_angle(lam, psi, load, tension):
     """φ from Ψ, the load P dΨ/dτ and the tension P: tan φ = √(λP) Ψ / (P dΨ/dτ), in (0, π)."""
@@ -386,10 +389,10 @@ def _start_at_s(problem: _ModeProblem, lam) -> tuple:
 
 def _start_at_b(problem: _ModeProblem, lam, gap: float) -> tuple:
     """(Ψ, P dΨ/dτ, P) meeting the condition at B: the end mass, or the series at σ_B + s_m."""
-    stretch = gap + problem.clearances[1]                             # σ + σ_eq
+    stretch = gap + problem.clearances[1]  # σ + σ_eq
     tension = 0.5 * stretch * (2.0 * problem.sigma_eq - stretch)
     if not problem.free_end:
-        return np.ones_like(lam), problem.end_ratio * lam, tension     # P dΨ/dτ = (m/ρL) λ Ψ
+        return np.ones_like(lam), problem.end_ratio * lam, tension  # P dΨ/dτ = (m/ρL) λ Ψ
     value, slope = _free_end_series(problem, lam, gap)
     return value, -tension * slope, tension
 
@@ -400,8 +403,9 @@ def _leg_coordinates(problem: _ModeProblem, gap: float) -> tuple[tuple[float, fl
     return (math.log(at_s), math.log(0.5 + at_s)), (math.log(gap + at_b), math.log(0.5 + at_b))
 
 
-def _integrate_legs(rate, problem: _ModeProblem, gap: float, from_s, from_b, rtol: float,
-                    dense_output: bool = False):
+def _integrate_legs(
+    rate, problem: _ModeProblem, gap: float, from_s, from_b, rtol: float, dense_output: bool = False
+):
     """Integrate leg S (from ``from_s``) and leg B (from ``from_b``) to the middle, t ∈ [0, 1].
 
     ``rate(σ, e, y)`` is e dy/dτ. Leg S runs v = v_S + t (v_mid − v_S), where dy/dv = e dy/dτ;
@@ -412,11 +416,22 @@ def _integrate_legs(rate, problem: _ModeProblem, gap: float, from_s, from_b, rto
 
     def joint(t, y):
         near_s, near_b = math.exp(v_s + t * (v_mid - v_s)), math.exp(u_b + t * (u_mid - u_b))
-        return np.concatenate([(v_mid - v_s) * rate(sigma_eq - near_s, near_s, y[:k]),
-                               -(u_mid - u_b) * rate(near_b - sigma_eq, near_b, y[k:])])
+        return np.concatenate(
+            [
+                (v_mid - v_s) * rate(sigma_eq - near_s, near_s, y[:k]),
+                -(u_mid - u_b) * rate(near_b - sigma_eq, near_b, y[k:]),
+            ]
+        )
 
-    sol = solve_ivp(joint, (0.0, 1.0), np.concatenate([from_s, from_b]), method="DOP853",
-                    rtol=rtol, atol=rtol, dense_output=dense_output)
+    sol = solve_ivp(
+        joint,
+        (0.0, 1.0),
+        np.concatenate([from_s, from_b]),
+        method="DOP853",
+        rtol=rtol,
+        atol=rtol,
+        dense_output=dense_output,
+    )
     if sol.status != 0:
         raise IntegrationError(f"shooting integration failed: {sol.message}")
     return sol
@@ -429,21 +444,21 @@ def _mismatch_angle(problem: _ModeProblem, lam: NDArray, gap: float, rtol: float
     """
     from_s = _pruefer_angle(lam, *_start_at_s(problem, lam))
     from_b = _pruefer_angle(lam, *_start_at_b(problem, lam, gap))
+
     def rate(sigma, near, phi):
         return _pruefer_rate(sigma, near, phi, lam, problem.sigma_eq)
 
     sol = _integrate_legs(rate, problem, gap, from_s, from_b, rtol)
-    return sol.y[:lam.size, -1] - sol.y[lam.size:, -1]
+    return sol.y[: lam.size, -1] - sol.y[lam.size :, -1]
 
 
 def _check_rtol(rtol: float) -> float:
-    if not isinstance(rtol, (int, float)) or not 1e-13 <= rtol <= 1e-6:
-        raise ParameterError(f"rtol = {rtol!r} is out of range: allowed [1e-13, 1e-6]")
-    return float(rtol)
+    return check_number("rtol", rtol, 1e-13, 1e-6)
 
 
-def shooting_eigenvalues(system: TetherSystem, n_modes: int,
-                         rtol: float = SHOOTING_RTOL) -> NDArray[np.float64]:
+def shooting_eigenvalues(
+    system: TetherSystem, n_modes: int, rtol: float = SHOOTING_RTOL
+) -> NDArray[np.float64]:
     """λ_1…λ_n by shooting with the Prüfer angle from both ends (the paper's method).
 
     A first pass evaluates Θ(λ) on a grid up to a min–max upper bound of λ_n and brackets each
@@ -466,14 +481,22 @@ def _shoot(problem: _ModeProblem, n_modes: int, rtol: float) -> NDArray[np.float
     gap = _matching_gap(problem, lam_max)
     target = np.pi * np.arange(1, n_modes + 1)
 
-    grid = lam_max * (np.arange(1, BRACKET_POINTS_PER_MODE * n_modes + 1)
-                      / (BRACKET_POINTS_PER_MODE * n_modes)) ** 2
+    grid = (
+        lam_max
+        * (
+            np.arange(1, BRACKET_POINTS_PER_MODE * n_modes + 1)
+            / (BRACKET_POINTS_PER_MODE * n_modes)
+        )
+        ** 2
+    )
     theta = _mismatch_angle(problem, grid, gap, rtol)
     above = theta[None, :] > target[:, None]
     if not above[-1, -1]:
-        raise IntegrationError(f"cannot bracket mode {n_modes}: the Prüfer angle mismatch at "
-                               f"lambda = {lam_max:.6g} is {theta[-1]:.6g}, below "
-                               f"{n_modes}*pi = {target[-1]:.6g}")
+        raise IntegrationError(
+            f"cannot bracket mode {n_modes}: the Prüfer angle mismatch at "
+            f"lambda = {lam_max:.6g} is {theta[-1]:.6g}, below "
+            f"{n_modes}*pi = {target[-1]:.6g}"
+        )
     upper = np.argmax(above, axis=1)
     lo = np.where(upper > 0, grid[upper - 1], 0.0)
     theta_lo = np.where(upper > 0, theta[upper - 1], 0.0)
@@ -491,9 +514,11 @@ def _shoot(problem: _ModeProblem, n_modes: int, rtol: float) -> NDArray[np.float
         lam = new
         if converged.all():
             return lam
-    raise IntegrationError(f"shooting did not converge in {NEWTON_ITERATIONS} iterations for modes "
-                           f"{(np.flatnonzero(~converged) + 1).tolist()}; allowed rtol is "
-                           f"[1e-13, 1e-6], got {rtol!r}")
+    raise IntegrationError(
+        f"shooting did not converge in {NEWTON_ITERATIONS} iterations for modes "
+        f"{(np.flatnonzero(~converged) + 1).tolist()}; allowed rtol is "
+        f"[1e-13, 1e-6], got {rtol!r}"
+    )
 
 
 def _shooting_modes(problem, n_modes, sigma, rtol):
@@ -501,16 +526,27 @@ def _shooting_modes(problem, n_modes, sigma, rtol):
     lambdas = _shoot(problem, n_modes, rtol)
     gap = _matching_gap(problem, problem.search_limit(n_modes))
 
-    def rate(sigma, near, state):                        # e d(Ψ, P dΨ/dτ)/dτ
-        return np.concatenate([2.0 * state[n_modes:] / (2.0 * problem.sigma_eq - near),
-                               -lambdas * near * state[:n_modes]])
+    def rate(sigma, near, state):  # e d(Ψ, P dΨ/dτ)/dτ
+        return np.concatenate(
+            [
+                2.0 * state[n_modes:] / (2.0 * problem.sigma_eq - near),
+                -lambdas * near * state[:n_modes],
+            ]
+        )
 
     from_s, load_s, _ = _start_at_s(problem, lambdas)
     from_b, load_b, _ = _start_at_b(problem, lambdas, gap)
-    sol = _integrate_legs(rate, problem, gap, np.concatenate([from_s, load_s]),
-                          np.concatenate([from_b, load_b]), rtol, dense_output=True)
-    end_s, end_b = sol.y[:2 * n_modes, -1].reshape(2, -1), sol.y[2 * n_modes:, -1].reshape(2, -1)
-    scale = np.sum(end_s * end_b, axis=0) / np.sum(end_b * end_b, axis=0)   # the legs are parallel
+    sol = _integrate_legs(
+        rate,
+        problem,
+        gap,
+        np.concatenate([from_s, load_s]),
+        np.concatenate([from_b, load_b]),
+        rtol,
+        dense_output=True,
+    )
+    end_s, end_b = sol.y[: 2 * n_modes, -1].reshape(2, -1), sol.y[2 * n_modes :, -1].reshape(2, -1)
+    scale = np.sum(end_s * end_b, axis=0) / np.sum(end_b * end_b, axis=0)  # the legs are parallel
 
     (v_s, v_mid), (u_b, u_mid) = _leg_coordinates(problem, gap)
     at_s, at_b = problem.clearances
@@ -518,7 +554,7 @@ def _shooting_modes(problem, n_modes, sigma, rtol):
     t_s = (np.log(problem.sigma_s - sigma + at_s) - v_s) / (v_mid - v_s)
     t_b = (np.log(np.maximum(sigma - problem.sigma_b, gap) + at_b) - u_b) / (u_mid - u_b)
     states = sol.sol(np.where(on_s, t_s, t_b).clip(0.0, 1.0))
-    psi = np.where(on_s, states[:n_modes], scale[:, None] * states[2 * n_modes:3 * n_modes])
+    psi = np.where(on_s, states[:n_modes], scale[:, None] * states[2 * n_modes : 3 * n_modes])
     series = sigma - problem.sigma_b < gap
     if series.any():
         s = (sigma[series] - problem.sigma_b)[None, :]
@@ -528,6 +564,7 @@ def _shooting_modes(problem, n_modes, sigma, rtol):
 
 
 # --- legendre: exact characteristic equation in Ferrers functions --------------------------------
+
 
 def _boundary_form(f, f_next, nu, x):
     """x f'(x) − λ f(x) for a Legendre function f of degree ν, λ = ν(ν+1)/2.
@@ -541,12 +578,13 @@ def _boundary_form(f, f_next, nu, x):
 
 def _legendre_ends(system: TetherSystem) -> tuple:
     """(x_S, x_B, σ_eq) at the working precision, from the masses; x = σ/σ_eq, x_B = −1 if m = 0."""
-    mass_ratios(system)                                            # ρL > 0
-    sat, end, tether = (mpmath.mpf(v) for v in
-                        (system.sat_mass_kg, system.end_mass_kg, system.tether_mass_kg))
+    mass_ratios(system)  # ρL > 0
+    sat, end, tether = (
+        mpmath.mpf(v) for v in (system.sat_mass_kg, system.end_mass_kg, system.tether_mass_kg)
+    )
     sigma_s = (end + tether / 2) / (sat + end + tether)
     sigma_eq = mpmath.sqrt(sigma_s**2 + 2 * sat * sigma_s / tether)
-    x_b = mpmath.mpf(-1) if end == 0 else (sigma_s - 1) / sigma_eq   # σ_B = σ_S − 1
+    x_b = mpmath.mpf(-1) if end == 0 else (sigma_s - 1) / sigma_eq  # σ_B = σ_S − 1
     return sigma_s / sigma_eq, x_b, sigma_eq
 
 
@@ -563,8 +601,9 @@ def _characteristic(nu, x_s, x_b, free_end: bool):
     """
     if free_end:
         return _ferrers_form(mpmath.legenp, nu, -x_s)
-    return (_ferrers_form(mpmath.legenp, nu, x_s) * _ferrers_form(mpmath.legenq, nu, x_b)
-            - _ferrers_form(mpmath.legenq, nu, x_s) * _ferrers_form(mpmath.legenp, nu, x_b))
+    return _ferrers_form(mpmath.legenp, nu, x_s) * _ferrers_form(
+        mpmath.legenq, nu, x_b
+    ) - _ferrers_form(mpmath.legenq, nu, x_s) * _ferrers_form(mpmath.legenp, nu, x_b)
 
 
 def _legendre_shape(nu, x_s, free_end: bool):
@@ -586,6 +625,7 @@ def _characteristic_float(nu, x_s: float, x_b: float, free_end: bool):
     (π/2)[c(−x_S) c(x_B) − c(x_S) c(−x_B)]/sin πν, with c(z) the boundary form of P_ν at z,
     which loses accuracy only near integer ν.
     """
+
     def form(z):
         return _boundary_form(lpmv(0, nu, z), lpmv(0, nu + 1, z), nu, z)
 
@@ -606,15 +646,18 @@ def _legendre_degrees(problem: _ModeProblem, x_s, x_b, n_modes: int) -> list:
     nu = (np.arange(math.ceil(nu_max / DEGREE_STEP) + 1) + 0.5) * DEGREE_STEP
     # an end mass too small to move x_B off −1 in double precision is scanned as a free end
     args = (float(x_s), float(x_b), problem.free_end or float(x_b) == -1.0)
-    with np.errstate(all="ignore"):                              # checked just below
+    with np.errstate(all="ignore"):  # checked just below
         value = _characteristic_float(nu, *args)
     if not np.all(np.isfinite(value)):
-        raise IntegrationError(f"the Legendre characteristic function is not finite for some "
-                               f"nu in (0, {nu_max:.6g}]")
+        raise IntegrationError(
+            f"the Legendre characteristic function is not finite for some nu in (0, {nu_max:.6g}]"
+        )
     change = np.flatnonzero(np.sign(value[1:]) * np.sign(value[:-1]) < 0)
     if change.size < n_modes:
-        raise IntegrationError(f"cannot bracket mode {change.size + 1} of the Legendre "
-                               f"characteristic equation: no root for nu in (0, {nu_max:.6g}]")
+        raise IntegrationError(
+            f"cannot bracket mode {change.size + 1} of the Legendre "
+            f"characteristic equation: no root for nu in (0, {nu_max:.6g}]"
+        )
 
     def characteristic(degree):
         return _characteristic(degree, x_s, x_b, problem.free_end)
@@ -627,21 +670,24 @@ def _legendre_degrees(problem: _ModeProblem, x_s, x_b, n_modes: int) -> list:
             start = (mpmath.mpf(seed), mpmath.mpf(seed) * (1 + 1e-12))
             root = mpmath.findroot(characteristic, start, verify=False)
         except (ValueError, ZeroDivisionError) as exc:
-            raise IntegrationError(f"Legendre root search failed for nu in [{a:.6g}, {b:.6g}]: "
-                                   f"{exc}") from None
+            raise IntegrationError(
+                f"Legendre root search failed for nu in [{a:.6g}, {b:.6g}]: {exc}"
+            ) from None
         if not a <= root <= b:
-            raise IntegrationError(f"Legendre root nu = {mpmath.nstr(root, 12)} left its bracket "
-                                   f"[{a:.6g}, {b:.6g}]")
+            raise IntegrationError(
+                f"Legendre root nu = {mpmath.nstr(root, 12)} left its bracket [{a:.6g}, {b:.6g}]"
+            )
         degrees.append(root)
     return degrees
 
 
 def _check_digits(digits: int) -> int:
-    return _check_integer("digits", digits, 15, 1000)
+    return check_integer("digits", digits, 15, 1000)
 
 
-def legendre_eigenvalues(system: TetherSystem, n_modes: int,
-                         digits: int = LEGENDRE_DIGITS) -> list[mpmath.mpf]:
+def legendre_eigenvalues(
+    system: TetherSystem, n_modes: int, digits: int = LEGENDRE_DIGITS
+) -> list[mpmath.mpf]:
     """λ_1…λ_n as roots of the exact characteristic equation, to ``digits`` significant digits.
 
     The geometry (σ_S, σ_eq, x_S, x_B) is recomputed from the masses at the working precision.
@@ -673,6 +719,7 @@ def _legendre_modes(system, problem, n_modes, sigma, digits):
 
 # --- results and the public entry points ---------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class Eigenmodes:
     """Eigenvalues λ_1…λ_n of the transverse modes of a tethered system.
@@ -693,10 +740,17 @@ class Eigenmodes:
 
     def to_dict(self) -> dict:
         """JSON-ready {lambda, method, n_modes, M_kg, m_kg, tether_mass_kg, sigma_S/B, sigma_eq}."""
-        return {"lambda": list(self.lambdas), "method": self.method, "n_modes": len(self.lambdas),
-                "M_kg": self.system.sat_mass_kg, "m_kg": self.system.end_mass_kg,
-                "tether_mass_kg": self.system.tether_mass_kg, "sigma_S": self.system.sigma_s,
-                "sigma_B": self.system.sigma_b, "sigma_eq": math.sqrt(sigma_eq2(self.system))}
+        return {
+            "lambda": list(self.lambdas),
+            "method": self.method,
+            "n_modes": len(self.lambdas),
+            "M_kg": self.system.sat_mass_kg,
+            "m_kg": self.system.end_mass_kg,
+            "tether_mass_kg": self.system.tether_mass_kg,
+            "sigma_S": self.system.sigma_s,
+            "sigma_B": self.system.sigma_b,
+            "sigma_eq": math.sqrt(sigma_eq2(self.system)),
+        }
 
 
 @dataclass(frozen=True, eq=False)
@@ -722,9 +776,16 @@ class Eigenfunctions:
         return {**self.modes.to_dict(), "sigma": self.sigma.tolist(), "psi": self.psi.tolist()}
 
 
-def eigenvalues(system: TetherSystem, n_modes: int, method: str = "spectral", *,
-                degree: int | None = None, rtol: float = SHOOTING_RTOL,
-                digits: int = LEGENDRE_DIGITS, order: int = PERTURBATION_ORDER) -> Eigenmodes:
+def eigenvalues(
+    system: TetherSystem,
+    n_modes: int,
+    method: str = "spectral",
+    *,
+    degree: int | None = None,
+    rtol: float = SHOOTING_RTOL,
+    digits: int = LEGENDRE_DIGITS,
+    order: int = PERTURBATION_ORDER,
+) -> Eigenmodes:
     """The first ``n_modes`` eigenvalues λ_1…λ_n of the transverse modes.
 
     Parameters
@@ -770,10 +831,18 @@ def eigenvalues(system: TetherSystem, n_modes: int, method: str = "spectral", *,
     return Eigenmodes(system, method, tuple(float(v) for v in lambdas))
 
 
-def eigenfunctions(system: TetherSystem, n_modes: int, method: str = "spectral",
-                   sigma: ArrayLike | None = None, *, n_points: int = 101,
-                   degree: int | None = None, rtol: float = SHOOTING_RTOL,
-                   digits: int = LEGENDRE_DIGITS, order: int = PERTURBATION_ORDER) -> Eigenfunctions:
+def eigenfunctions(
+    system: TetherSystem,
+    n_modes: int,
+    method: str = "spectral",
+    sigma: ArrayLike | None = None,
+    *,
+    n_points: int = 101,
+    degree: int | None = None,
+    rtol: float = SHOOTING_RTOL,
+    digits: int = LEGENDRE_DIGITS,
+    order: int = PERTURBATION_ORDER,
+) -> Eigenfunctions:
     """The first ``n_modes`` eigenfunctions, sampled on σ and normalised Ψ(σ_S) = 1.
 
     Parameters
@@ -792,7 +861,7 @@ def eigenfunctions(system: TetherSystem, n_modes: int, method: str = "spectral",
     n_modes = _check_count(n_modes)
     method = _check_method(method)
     if sigma is None:
-        sigma = np.linspace(system.sigma_b, system.sigma_s, _check_integer("n_points", n_points, 2))
+        sigma = np.linspace(system.sigma_b, system.sigma_s, check_integer("n_points", n_points, 2))
     sigma = tether_abscissa(system, sigma)
     if sigma.ndim != 1:
         raise ParameterError(f"sigma must be one-dimensional, got shape {sigma.shape}")

@@ -1,4 +1,4 @@
-"""Maximum satellite lifetime over the cut parameters (θ_M, δ, ν_c) (SPEC §7).
+"""Maximum satellite lifetime over the cut parameters (θ_M, δ, ν_c) (docs/model.md §7).
 
 For a given tethered system the lifetime (King-Hele, Eq. 3) of the satellite's final orbit is a
 smooth function of the libration amplitude θ_M before the first cut, the angle δ at the first cut
@@ -36,12 +36,23 @@ from scipy.optimize import brentq, minimize
 
 from .atmosphere import Atmosphere, ExponentialAtmosphere
 from .errors import IntegrationError, ParameterError
-from .injection import (LIBRATION_ATOL, LIBRATION_RTOL, Libration, SecondCut, first_cut, ideal_cut,
-                        libration, libration_rhs, one_cut, second_cut)
+from .injection import (
+    LIBRATION_ATOL,
+    LIBRATION_RTOL,
+    Libration,
+    SecondCut,
+    first_cut,
+    ideal_cut,
+    libration,
+    libration_rhs,
+    one_cut,
+    second_cut,
+)
 from .lifetime import Lifetime, king_hele
 from .sweep import parallel_map
 from .system import SEDSAT, TetherSystem
 from .tension import SlackCheck, slack_check, tension_limit
+from .validation import check_integer
 
 THETA_M_BOX_DEG = (30.0, 89.9)
 """Search box of θ_M, degrees (the tension penalty keeps it well below the top)."""
@@ -111,8 +122,13 @@ class _Member:
         return self._solution(np.asarray(nu_rad) - self._nu0)[self._rows]
 
 
-def librations(system: TetherSystem, angles_deg: Sequence[tuple[float, float]], nu_end_deg: float,
-               rtol: float = LIBRATION_RTOL, atol: float = LIBRATION_ATOL) -> list[Libration]:
+def librations(
+    system: TetherSystem,
+    angles_deg: Sequence[tuple[float, float]],
+    nu_end_deg: float,
+    rtol: float = LIBRATION_RTOL,
+    atol: float = LIBRATION_ATOL,
+) -> list[Libration]:
     """Librations after several first cuts (θ_M, δ), integrated as one system to ν_end.
 
     Each member runs in the shifted anomaly s = ν − ν_i from s = 0, so all start together; the step
@@ -135,19 +151,23 @@ def librations(system: TetherSystem, angles_deg: Sequence[tuple[float, float]], 
     nu0 = np.array([f.nu_i_rad for f in firsts])
     nu_end = math.radians(nu_end_deg)
     if not nu_end > nu0.max():
-        raise ParameterError(f"nu_end_deg = {nu_end_deg!r} must exceed every first-cut anomaly "
-                             f"(up to {math.degrees(nu0.max()):.6g} deg)")
+        raise ParameterError(
+            f"nu_end_deg = {nu_end_deg!r} must exceed every first-cut anomaly "
+            f"(up to {math.degrees(nu0.max()):.6g} deg)"
+        )
 
     def rhs(s: float, y: np.ndarray) -> np.ndarray:
         return libration_rhs(nu0 + s, y.reshape(2, size), e).ravel()
 
     y0 = np.concatenate([[f.theta0_rad for f in firsts], [f.dtheta0 for f in firsts]])
-    sol = solve_ivp(rhs, (0.0, nu_end - nu0.min()), y0, method="DOP853", rtol=rtol, atol=atol,
-                    dense_output=True)
+    sol = solve_ivp(
+        rhs, (0.0, nu_end - nu0.min()), y0, method="DOP853", rtol=rtol, atol=atol, dense_output=True
+    )
     if not sol.success:
         raise IntegrationError(f"libration integration failed: {sol.message}")
-    return [Libration(f, nu_end, _Member(sol.sol, k, size, f.nu_i_rad))
-            for k, f in enumerate(firsts)]
+    return [
+        Libration(f, nu_end, _Member(sol.sol, k, size, f.nu_i_rad)) for k, f in enumerate(firsts)
+    ]
 
 
 @dataclass(frozen=True)
@@ -170,15 +190,20 @@ class CutScan:
     def to_dict(self) -> dict:
         """JSON-ready columns: nu_c_deg, h_ps_km, h_as_km, e_s, lifetime_days, min_time_factor,
         valid."""
-        return {"nu_c_deg": self.nu_c_deg.tolist(), "h_ps_km": self.second.h_ps_km.tolist(),
-                "h_as_km": self.second.h_as_km.tolist(), "e_s": self.second.e_s.tolist(),
-                "lifetime_days": np.asarray(self.lifetime.lifetime_days).tolist(),
-                "min_time_factor": np.asarray(self.slack.min_time_factor).tolist(),
-                "valid": np.asarray(self.lifetime.valid).tolist()}
+        return {
+            "nu_c_deg": self.nu_c_deg.tolist(),
+            "h_ps_km": self.second.h_ps_km.tolist(),
+            "h_as_km": self.second.h_as_km.tolist(),
+            "e_s": self.second.e_s.tolist(),
+            "lifetime_days": np.asarray(self.lifetime.lifetime_days).tolist(),
+            "min_time_factor": np.asarray(self.slack.min_time_factor).tolist(),
+            "valid": np.asarray(self.lifetime.valid).tolist(),
+        }
 
 
-def scan_from(lib: Libration, nu_c_deg: np.ndarray, atmosphere: Atmosphere | None = None,
-              warn: bool = True) -> CutScan:
+def scan_from(
+    lib: Libration, nu_c_deg: np.ndarray, atmosphere: Atmosphere | None = None, warn: bool = True
+) -> CutScan:
     """:class:`CutScan` of second cuts at ``nu_c_deg`` from an integrated libration."""
     nu_c = np.asarray(nu_c_deg, dtype=float)
     second = second_cut(lib.first, nu_c, lib)
@@ -186,8 +211,13 @@ def scan_from(lib: Libration, nu_c_deg: np.ndarray, atmosphere: Atmosphere | Non
     return CutScan(nu_c, second, life, slack_check(lib, np.radians(nu_c)))
 
 
-def nu_c_scan(system: TetherSystem, theta_m_deg: float, delta_deg: float, nu_c_deg: np.ndarray,
-              atmosphere: Atmosphere | None = None) -> CutScan:
+def nu_c_scan(
+    system: TetherSystem,
+    theta_m_deg: float,
+    delta_deg: float,
+    nu_c_deg: np.ndarray,
+    atmosphere: Atmosphere | None = None,
+) -> CutScan:
     """Scan the second cut over ``nu_c_deg`` for fixed first-cut angles: one libration for all.
 
     Parameters
@@ -205,11 +235,18 @@ def nu_c_scan(system: TetherSystem, theta_m_deg: float, delta_deg: float, nu_c_d
     return scan_from(lib, nu_c, atmosphere)
 
 
-def scan_masses(masses_kg: Iterable[float], nu_c_deg: np.ndarray, theta_m_deg: float = 60.0,
-                delta_deg: float = 2.0, system: TetherSystem = SEDSAT) -> list[CutScan]:
+def scan_masses(
+    masses_kg: Iterable[float],
+    nu_c_deg: np.ndarray,
+    theta_m_deg: float = 60.0,
+    delta_deg: float = 2.0,
+    system: TetherSystem = SEDSAT,
+) -> list[CutScan]:
     """:func:`nu_c_scan` for several end masses m at fixed first-cut angles (paper: 60°, 2°)."""
-    return [nu_c_scan(system.replace(end_mass_kg=float(m)), theta_m_deg, delta_deg, nu_c_deg)
-            for m in masses_kg]
+    return [
+        nu_c_scan(system.replace(end_mass_kg=float(m)), theta_m_deg, delta_deg, nu_c_deg)
+        for m in masses_kg
+    ]
 
 
 @dataclass(frozen=True)
@@ -222,7 +259,7 @@ class Optimum:
     second : the satellite's final orbit.
     lifetime : its lifetime (King-Hele).
     one_cut : lifetime of the one-cut baseline with the same θ_M and δ.
-    ideal : lifetime after the ideal cuts (SPEC §5).
+    ideal : lifetime after the ideal cuts (docs/model.md §5).
     min_time_factor : min G between the cuts (> 0: taut).
     apogee_passage : the apogee passage of G whose orbit contains ν_c (1, 2, …).
     reduced : True if θ_M and δ were held fixed (only ν_c optimised).
@@ -285,12 +322,19 @@ def apogee_windows(orbits: int) -> list[tuple[float, float]]:
 class _Problem:
     """−ln t_L + tension penalty in scaled, box-transformed variables (ν_c in [10°, ν_end])."""
 
-    def __init__(self, system: TetherSystem, atmosphere: Atmosphere, nu_end_deg: float,
-                 fixed: Libration | None) -> None:
+    def __init__(
+        self,
+        system: TetherSystem,
+        atmosphere: Atmosphere,
+        nu_end_deg: float,
+        fixed: Libration | None,
+    ) -> None:
         self.system, self.atmosphere, self.fixed = system, atmosphere, fixed
-        self.bounds = [_SineBound(*THETA_M_BOX_DEG, SCALES_DEG[0]),
-                       _SineBound(*DELTA_BOX_DEG, SCALES_DEG[1]),
-                       _SineBound(SEARCH_START_DEG, nu_end_deg, SCALES_DEG[2])]
+        self.bounds = [
+            _SineBound(*THETA_M_BOX_DEG, SCALES_DEG[0]),
+            _SineBound(*DELTA_BOX_DEG, SCALES_DEG[1]),
+            _SineBound(SEARCH_START_DEG, nu_end_deg, SCALES_DEG[2]),
+        ]
         if fixed is not None:
             self.bounds = self.bounds[2:]
 
@@ -305,8 +349,9 @@ class _Problem:
         values = [nu_c_deg] if self.fixed is not None else [theta_m_deg, delta_deg, nu_c_deg]
         return np.array([b.variable(v) for b, v in zip(self.bounds, values)])
 
-    def _objective(self, lib: Libration, nu_c_deg: Sequence[float],
-                   tension: bool) -> tuple[np.ndarray, float]:
+    def _objective(
+        self, lib: Libration, nu_c_deg: Sequence[float], tension: bool
+    ) -> tuple[np.ndarray, float]:
         """(objective at each ν_c, min G at the first ν_c); the penalty only if ``tension``."""
         second = second_cut(lib.first, np.array(nu_c_deg), lib)
         life = king_hele(second.orbit, self.system, self.atmosphere, warn=False).lifetime_s
@@ -325,16 +370,18 @@ class _Problem:
         if self.fixed is not None:
             f, _ = self._objective(self.fixed, nu_band, tension=True)
         else:
-            steps = ([(theta_m, delta)]
-                     + [(self.bounds[0].value(y[0] + s), delta) for s in (h, -h)]
-                     + [(theta_m, self.bounds[1].value(y[1] + s)) for s in (h, -h)])
-            libs = librations(self.system, steps, max(nu_band), SEARCH_TOLERANCE,
-                              SEARCH_TOLERANCE)
+            steps = (
+                [(theta_m, delta)]
+                + [(self.bounds[0].value(y[0] + s), delta) for s in (h, -h)]
+                + [(theta_m, self.bounds[1].value(y[1] + s)) for s in (h, -h)]
+            )
+            libs = librations(self.system, steps, max(nu_band), SEARCH_TOLERANCE, SEARCH_TOLERANCE)
             f, slack = self._objective(libs[0], nu_band, tension=True)
             near_slack = slack < SLACK_MARGIN
             for k in range(2):
-                plus, minus = (self._objective(libs[1 + 2 * k + j], [nu_c], near_slack)[0][0]
-                               for j in range(2))
+                plus, minus = (
+                    self._objective(libs[1 + 2 * k + j], [nu_c], near_slack)[0][0] for j in range(2)
+                )
                 grad[k] = (plus - minus) / (2.0 * h)
         grad[-1] = (f[1] - f[2]) / (2.0 * h)
         return float(f[0]), grad
@@ -348,11 +395,17 @@ def _check_start(lib: Libration, nu_end_deg: float) -> None:
         raise ParameterError(
             f"start theta_m = {first.theta_m_deg:.6g} deg is above the tension limit: allowed "
             f"theta_m < {limit:.6g} deg (m = {first.system.end_mass_kg:g} kg, delta = "
-            f"{first.delta_deg:g} deg, nu_c up to {nu_end_deg:g} deg)")
+            f"{first.delta_deg:g} deg, nu_c up to {nu_end_deg:g} deg)"
+        )
 
 
-def optimize(system: TetherSystem, orbits: int = 2, start_deg: tuple[float, float] = (60.0, 2.0),
-             reduced: bool = False, atmosphere: Atmosphere | None = None) -> Optimum:
+def optimize(
+    system: TetherSystem,
+    orbits: int = 2,
+    start_deg: tuple[float, float] = (60.0, 2.0),
+    reduced: bool = False,
+    atmosphere: Atmosphere | None = None,
+) -> Optimum:
     """Maximise the lifetime over (θ_M, δ, ν_c) — or over ν_c alone if ``reduced``.
 
     Parameters
@@ -377,14 +430,16 @@ def optimize(system: TetherSystem, orbits: int = 2, start_deg: tuple[float, floa
     ParameterError
         For a bad span, start angles out of range, or a start θ_M above the tension limit.
     """
-    if isinstance(orbits, bool) or not isinstance(orbits, (int, np.integer)) or orbits < 1:
-        raise ParameterError(f"orbits = {orbits!r} is out of range: allowed an integer >= 1")
+    check_integer("orbits", orbits, 1)
     theta_m0, delta0 = (float(x) for x in start_deg)
-    for name, value, (low, high) in (("theta_m", theta_m0, THETA_M_BOX_DEG),
-                                     ("delta", delta0, DELTA_BOX_DEG)):
+    for name, value, (low, high) in (
+        ("theta_m", theta_m0, THETA_M_BOX_DEG),
+        ("delta", delta0, DELTA_BOX_DEG),
+    ):
         if not low <= value <= high:
-            raise ParameterError(f"start {name} = {value!r} deg is out of range: allowed "
-                                 f"[{low:g}, {high:g}] deg")
+            raise ParameterError(
+                f"start {name} = {value!r} deg is out of range: allowed [{low:g}, {high:g}] deg"
+            )
     atmosphere = atmosphere or ExponentialAtmosphere(system.exospheric_temperature_K)
     nu_end_deg = 360.0 * orbits
     start = libration(first_cut(system, theta_m0, delta0), nu_end_deg)
@@ -398,8 +453,9 @@ def optimize(system: TetherSystem, orbits: int = 2, start_deg: tuple[float, floa
     for low, high in apogee_windows(orbits):
         inside = (grid >= low) & (grid <= high)
         y0 = problem.variables(theta_m0, delta0, float(grid[inside][np.argmax(score[inside])]))
-        result = minimize(problem, y0, jac=True, method="CG",
-                          options={"gtol": GRADIENT_TOLERANCE, "maxiter": 200})
+        result = minimize(
+            problem, y0, jac=True, method="CG", options={"gtol": GRADIENT_TOLERANCE, "maxiter": 200}
+        )
         converged = bool(result.success or np.max(np.abs(result.jac)) < 10 * GRADIENT_TOLERANCE)
         theta_m, delta, nu_c = problem.point(result.x)
         theta_m = _restore_tension(system, theta_m, delta, nu_c)
@@ -413,6 +469,7 @@ def _restore_tension(system: TetherSystem, theta_m: float, delta: float, nu_c: f
     The penalty's optimum lies O(1/W) outside an active tension boundary; moving it back costs
     only O(1/W²) in lifetime, since the true optimum is stationary along the boundary.
     """
+
     def margin(theta: float) -> float:
         lib = libration(first_cut(system, theta, delta), nu_c)
         return slack_check(lib, math.radians(nu_c)).min_time_factor - TAUT_MARGIN
@@ -420,31 +477,61 @@ def _restore_tension(system: TetherSystem, theta_m: float, delta: float, nu_c: f
     low = theta_m
     while margin(low) <= 0:
         if low <= THETA_M_BOX_DEG[0]:
-            raise IntegrationError(f"no taut first cut below theta_m = {theta_m:.6g} deg for "
-                                   f"delta = {delta:.6g} deg, nu_c = {nu_c:.6g} deg")
+            raise IntegrationError(
+                f"no taut first cut below theta_m = {theta_m:.6g} deg for "
+                f"delta = {delta:.6g} deg, nu_c = {nu_c:.6g} deg"
+            )
         low = max(low - THETA_M_RESTORE_STEP_DEG, THETA_M_BOX_DEG[0])
     return theta_m if low == theta_m else brentq(margin, low, theta_m, xtol=1e-10)
 
 
-def _optimum(system: TetherSystem, atmosphere: Atmosphere, theta_m: float, delta: float,
-             nu_c: float, reduced: bool, converged: bool) -> Optimum:
+def _optimum(
+    system: TetherSystem,
+    atmosphere: Atmosphere,
+    theta_m: float,
+    delta: float,
+    nu_c: float,
+    reduced: bool,
+    converged: bool,
+) -> Optimum:
     lib = libration(first_cut(system, theta_m, delta), nu_c)
     scan = scan_from(lib, np.array(nu_c), atmosphere, warn=False)
     single = king_hele(one_cut(system, theta_m, delta), system, atmosphere, warn=False)
     ideal = king_hele(ideal_cut(system).second.orbit, system, atmosphere, warn=False)
-    return Optimum(float(theta_m), float(delta), float(nu_c), scan.second, scan.lifetime, single,
-                   ideal, float(scan.slack.min_time_factor), int(nu_c // 360.0) + 1, reduced,
-                   converged)
+    return Optimum(
+        float(theta_m),
+        float(delta),
+        float(nu_c),
+        scan.second,
+        scan.lifetime,
+        single,
+        ideal,
+        float(scan.slack.min_time_factor),
+        int(nu_c // 360.0) + 1,
+        reduced,
+        converged,
+    )
 
 
-def _optimum_for_mass(end_mass_kg: float, system: TetherSystem, orbits: int, reduced: bool,
-                      start_deg: tuple[float, float]) -> Optimum:
+def _optimum_for_mass(
+    end_mass_kg: float,
+    system: TetherSystem,
+    orbits: int,
+    reduced: bool,
+    start_deg: tuple[float, float],
+) -> Optimum:
     return optimize(system.replace(end_mass_kg=end_mass_kg), orbits, start_deg, reduced)
 
 
-def sweep(masses_kg: Iterable[float], system: TetherSystem = SEDSAT, orbits: int = 2,
-          reduced: bool = False, start_deg: tuple[float, float] = (60.0, 2.0),
-          executor: Executor | None = None, progress: bool = True) -> list[Optimum]:
+def sweep(
+    masses_kg: Iterable[float],
+    system: TetherSystem = SEDSAT,
+    orbits: int = 2,
+    reduced: bool = False,
+    start_deg: tuple[float, float] = (60.0, 2.0),
+    executor: Executor | None = None,
+    progress: bool = True,
+) -> list[Optimum]:
     """:func:`optimize` for each end mass m (the rest of ``system`` fixed), optionally in parallel.
 
     Parameters
@@ -465,6 +552,7 @@ def sweep(masses_kg: Iterable[float], system: TetherSystem = SEDSAT, orbits: int
     list of Optimum
         In the order of ``masses_kg``.
     """
-    work = partial(_optimum_for_mass, system=system, orbits=orbits, reduced=reduced,
-                   start_deg=start_deg)
+    work = partial(
+        _optimum_for_mass, system=system, orbits=orbits, reduced=reduced, start_deg=start_deg
+    )
     return parallel_map(work, masses_kg, executor, progress, desc="optimize")

@@ -49,8 +49,9 @@ def paper_item(name: str, title: str) -> Callable[[ItemFunction], ItemFunction]:
     return register
 
 
-def reproduce(out: Path | str, names: Sequence[str] | None = None,
-              progress: bool = True) -> dict[str, list[Path]]:
+def reproduce(
+    out: Path | str, names: Sequence[str] | None = None, progress: bool = True
+) -> dict[str, list[Path]]:
     """Write the chosen paper items (default: all) into the folder ``out``.
 
     Returns
@@ -61,8 +62,9 @@ def reproduce(out: Path | str, names: Sequence[str] | None = None,
     chosen = list(REGISTRY) if names is None else list(names)
     unknown = [n for n in chosen if n not in REGISTRY]
     if unknown:
-        raise ParameterError(f"unknown paper item(s) {', '.join(unknown)}: allowed "
-                             f"{', '.join(REGISTRY)}")
+        raise ParameterError(
+            f"unknown paper item(s) {', '.join(unknown)}: allowed {', '.join(REGISTRY)}"
+        )
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     written = {}
@@ -72,6 +74,7 @@ def reproduce(out: Path | str, names: Sequence[str] | None = None,
 
 
 # --- writers -------------------------------------------------------------------------------------
+
 
 def write_csv(path: Path, columns: dict[str, Sequence]) -> Path:
     """Write equal-length ``columns`` (name → values) as a CSV file with a header row."""
@@ -84,8 +87,9 @@ def write_csv(path: Path, columns: dict[str, Sequence]) -> Path:
     return path
 
 
-def write_table(stem: Path, header: Sequence[str], rows: Sequence[Sequence],
-                digits: int = 10) -> list[Path]:
+def write_table(
+    stem: Path, header: Sequence[str], rows: Sequence[Sequence], digits: int = 10
+) -> list[Path]:
     """Write a table as ``stem.csv`` and ``stem.md`` (Markdown, numbers to ``digits`` digits)."""
     csv_path, md_path = stem.with_suffix(".csv"), stem.with_suffix(".md")
     with open(csv_path, "w", newline="") as fh:
@@ -141,15 +145,22 @@ def fig3(out: Path) -> list[Path]:
         ax.axhline(0.0, color="0.6", lw=0.8)
         for apogee in (180.0, 540.0):
             ax.axvline(apogee, color="0.6", ls="--", lw=0.8)
-    ax1.set_title(f"Libration after the first cut: θ_M = {FIG3_THETA_M_DEG:g}°, "
-                  f"δ = {FIG3_DELTA_DEG:g}°, m = 0 (apogees dashed)")
-    return [save_figure(fig, out / "fig3.png"),
-            write_csv(out / "fig3.csv", {"nu_deg": nu_deg, "theta_deg": np.degrees(theta),
-                                         "dtheta": dtheta})]
+    ax1.set_title(
+        f"Libration after the first cut: θ_M = {FIG3_THETA_M_DEG:g}°, "
+        f"δ = {FIG3_DELTA_DEG:g}°, m = 0 (apogees dashed)"
+    )
+    return [
+        save_figure(fig, out / "fig3.png"),
+        write_csv(
+            out / "fig3.csv", {"nu_deg": nu_deg, "theta_deg": np.degrees(theta), "dtheta": dtheta}
+        ),
+    ]
 
 
-@paper_item("injection", "Table: the two-cut injection for the SEDSAT defaults "
-            "(m = 0, θ_M = 60°, δ = 2°, ν_c = 540°)")
+@paper_item(
+    "injection",
+    "Table: the two-cut injection for the SEDSAT defaults (m = 0, θ_M = 60°, δ = 2°, ν_c = 540°)",
+)
 def injection_table(out: Path) -> list[Path]:
     """Exact first cut, second cut, one-cut baseline and ideal cut for the SEDSAT defaults."""
     from .injection import first_cut, ideal_cut, one_cut, second_cut
@@ -183,12 +194,21 @@ def injection_table(out: Path) -> list[Path]:
     return write_table(out / "injection", ("stage", "quantity", "value", "unit"), rows)
 
 
-@paper_item("expansions", "Table: ε-expansions (orders 1–3) against the exact orbits for the SEDSAT "
-            "defaults (m = 0, θ_M = 60°, δ = 2°, ν_c = 540°)")
+@paper_item(
+    "expansions",
+    "Table: ε-expansions (orders 1–3) against the exact orbits for the SEDSAT "
+    "defaults (m = 0, θ_M = 60°, δ = 2°, ν_c = 540°)",
+)
 def expansions_table(out: Path) -> list[Path]:
     """Exact orbits beside their truncated ε-expansions; "n/a" where an order is not derived."""
-    from .approx import (FIRST_CUT_KEYS, ORDERS, SECOND_CUT_KEYS, approximate_injection,
-                         approximate_one_cut, exact_values)
+    from .approx import (
+        FIRST_CUT_KEYS,
+        ORDERS,
+        SECOND_CUT_KEYS,
+        approximate_injection,
+        approximate_one_cut,
+        exact_values,
+    )
     from .injection import first_cut, one_cut, second_cut
 
     second = second_cut(first_cut(SEDSAT, 60.0, 2.0), 540.0)
@@ -198,16 +218,31 @@ def expansions_table(out: Path) -> list[Path]:
     approx_single = [approximate_one_cut(SEDSAT, 60.0, 2.0, k) for k in ORDERS]
 
     def row(stage: str, key: str, exact_value: float, approximations: list) -> tuple:
-        return (stage, key.removesuffix("_km"), exact_value, *approximations,
-                "km" if key.endswith("_km") else "")
+        return (
+            stage,
+            key.removesuffix("_km"),
+            exact_value,
+            *approximations,
+            "km" if key.endswith("_km") else "",
+        )
 
-    rows = [row("first cut", key, exact[key], [a.values()[key] for a in approx])
-            for key in FIRST_CUT_KEYS]
-    rows += [row("second cut", key, exact[key],
-                 [a.values()[key] if a.second.order == a.order else "n/a" for a in approx])
-             for key in SECOND_CUT_KEYS]
-    rows += [row("one cut", key, getattr(single, key), [getattr(a, key) for a in approx_single])
-             for key in ("h_p_km", "h_a_km")]
+    rows = [
+        row("first cut", key, exact[key], [a.values()[key] for a in approx])
+        for key in FIRST_CUT_KEYS
+    ]
+    rows += [
+        row(
+            "second cut",
+            key,
+            exact[key],
+            [a.values()[key] if a.second.order == a.order else "n/a" for a in approx],
+        )
+        for key in SECOND_CUT_KEYS
+    ]
+    rows += [
+        row("one cut", key, getattr(single, key), [getattr(a, key) for a in approx_single])
+        for key in ("h_p_km", "h_a_km")
+    ]
     header = ("stage", "quantity", "exact", *(f"order {k}" for k in ORDERS), "unit")
     return write_table(out / "expansions", header, rows)
 
@@ -228,14 +263,21 @@ def _stability_grid() -> dict:
     from .stability import stability_sweep
 
     with ProcessPoolExecutor() as pool:
-        results = stability_sweep(SEDSAT, STABILITY_MASSES_KG, STABILITY_THETA_M_DEG,
-                                  executor=pool, orbits=STABILITY_ORBITS, n_modes=6,
-                                  progress=False)
+        results = stability_sweep(
+            SEDSAT,
+            STABILITY_MASSES_KG,
+            STABILITY_THETA_M_DEG,
+            executor=pool,
+            orbits=STABILITY_ORBITS,
+            n_modes=6,
+            progress=False,
+        )
     return {(r.first.system.end_mass_kg, r.first.theta_m_deg): r for r in results}
 
 
-def _envelope_figure(out: Path, stem: str, title: str,
-                     panels: list[tuple[float, str, str, int]]) -> list[Path]:
+def _envelope_figure(
+    out: Path, stem: str, title: str, panels: list[tuple[float, str, str, int]]
+) -> list[Path]:
     """Envelopes vs orbit for every θ_M, one panel per (m, direction, solution, mode)."""
     from .stability import DIRECTIONS, SOLUTIONS
 
@@ -249,12 +291,20 @@ def _envelope_figure(out: Path, stem: str, title: str,
         d, s = DIRECTIONS.index(direction), SOLUTIONS.index(solution)
         for k, theta in enumerate(STABILITY_THETA_M_DEG):
             env = grid[(m, theta)].envelope[d, s, mode - 1]
-            ax.semilogy(orbits, env, color=cmap(k / (len(STABILITY_THETA_M_DEG) - 1)),
-                        lw=1.0, label=f"{theta:g}°")
+            ax.semilogy(
+                orbits,
+                env,
+                color=cmap(k / (len(STABILITY_THETA_M_DEG) - 1)),
+                lw=1.0,
+                label=f"{theta:g}°",
+            )
             columns[f"m{m:g}_{direction}_{solution}_mode{mode}_theta{theta:g}"] = env
         ax.set_ylabel("max |X| per orbit")
-        ax.set_title(f"mode {mode}, {direction.replace('_', '-')}, {solution.replace('_', ' ')}, "
-                     f"m = {m:g} kg", fontsize=9)
+        ax.set_title(
+            f"mode {mode}, {direction.replace('_', '-')}, {solution.replace('_', ' ')}, "
+            f"m = {m:g} kg",
+            fontsize=9,
+        )
     axes[0].legend(title="θ_M", ncols=4, fontsize=7)
     axes[-1].set_xlabel("orbits after the first cut")
     fig.suptitle(title)
@@ -264,23 +314,34 @@ def _envelope_figure(out: Path, stem: str, title: str,
 @paper_item("fig12", "Fig. 12: in-plane, initial-speed mode envelopes with a free end (m = 0)")
 def fig12(out: Path) -> list[Path]:
     """The four behaviours with m = 0: mode 1 secular, 2 resonant, 3 exponential, 5 bounded."""
-    return _envelope_figure(out, "fig12", "In-plane Z envelopes, initial speed, m = 0",
-                            [(0.0, "in_plane", "initial_speed", mode) for mode in (1, 2, 3, 5)])
+    return _envelope_figure(
+        out,
+        "fig12",
+        "In-plane Z envelopes, initial speed, m = 0",
+        [(0.0, "in_plane", "initial_speed", mode) for mode in (1, 2, 3, 5)],
+    )
 
 
 @paper_item("fig13", "Fig. 13: out-of-plane modes 2 and 3 with m = 3 kg (initial speed)")
 def fig13(out: Path) -> list[Path]:
     """Out-of-plane E envelopes of modes 2 and 3 for m = 3 kg."""
-    return _envelope_figure(out, "fig13", "Out-of-plane E envelopes, initial speed, m = 3 kg",
-                            [(3.0, "out_of_plane", "initial_speed", mode) for mode in (2, 3)])
+    return _envelope_figure(
+        out,
+        "fig13",
+        "Out-of-plane E envelopes, initial speed, m = 3 kg",
+        [(3.0, "out_of_plane", "initial_speed", mode) for mode in (2, 3)],
+    )
 
 
 @paper_item("fig14", "Fig. 14: mode 2, in-plane for m = 5 kg and out-of-plane for m = 10 kg")
 def fig14(out: Path) -> list[Path]:
     """Mode-2 envelopes: in-plane with m = 5 kg, out-of-plane with m = 10 kg (initial speed)."""
-    return _envelope_figure(out, "fig14", "Mode 2 envelopes, initial speed",
-                            [(5.0, "in_plane", "initial_speed", 2),
-                             (10.0, "out_of_plane", "initial_speed", 2)])
+    return _envelope_figure(
+        out,
+        "fig14",
+        "Mode 2 envelopes, initial speed",
+        [(5.0, "in_plane", "initial_speed", 2), (10.0, "out_of_plane", "initial_speed", 2)],
+    )
 
 
 @paper_item("stability_map", "Stability map: verdict of every mode over the m × θ_M grid")
@@ -297,21 +358,36 @@ def stability_map(out: Path) -> list[Path]:
     cmap = ListedColormap(["#4daf4a", "#ffcc33", "#e41a1c", "#999999"])
     for d, direction in enumerate(DIRECTIONS):
         for mode in range(6):
-            worst = np.array([[max(rank[w] for w in grid[(m, t)].verdicts[d, :, mode])
-                               for t in thetas] for m in masses])
+            worst = np.array(
+                [
+                    [max(rank[w] for w in grid[(m, t)].verdicts[d, :, mode]) for t in thetas]
+                    for m in masses
+                ]
+            )
             ax = axes[d, mode]
-            ax.imshow(worst, cmap=cmap, vmin=-0.5, vmax=3.5, aspect="auto", origin="lower",
-                      extent=(thetas[0] - 0.5, thetas[-1] + 0.5, -0.5, len(masses) - 0.5))
+            ax.imshow(
+                worst,
+                cmap=cmap,
+                vmin=-0.5,
+                vmax=3.5,
+                aspect="auto",
+                origin="lower",
+                extent=(thetas[0] - 0.5, thetas[-1] + 0.5, -0.5, len(masses) - 0.5),
+            )
             ax.set_yticks(range(len(masses)), [f"{m:g}" for m in masses])
             ax.set_title(f"{direction.replace('_', '-')}, mode {mode + 1}", fontsize=8)
         axes[d, 0].set_ylabel("m (kg)")
     for ax in axes[-1]:
         ax.set_xlabel("θ_M (deg)")
-    fig.suptitle("Verdicts over 100 orbits: green bounded, yellow secular, red unbounded, "
-                 "grey invalid (slack)")
+    fig.suptitle(
+        "Verdicts over 100 orbits: green bounded, yellow secular, red unbounded, "
+        "grey invalid (slack)"
+    )
     header, rows = stability_table([grid[(m, t)] for m in masses for t in thetas])
-    return [save_figure(fig, out / "stability_map.png"),
-            *write_table(out / "stability_map", header, rows)]
+    return [
+        save_figure(fig, out / "stability_map.png"),
+        *write_table(out / "stability_map", header, rows),
+    ]
 
 
 PAPER_UNSTABLE_MODES = {
@@ -347,8 +423,12 @@ def _growth(grid: dict, m: float, direction: str, mode: int) -> np.ndarray:
     from .stability import DIRECTIONS
 
     d = DIRECTIONS.index(direction)
-    return np.array([float(np.max(grid[(m, t)].growth_per_orbit[d, :, mode - 1]))
-                     for t in STABILITY_THETA_M_DEG])
+    return np.array(
+        [
+            float(np.max(grid[(m, t)].growth_per_orbit[d, :, mode - 1]))
+            for t in STABILITY_THETA_M_DEG
+        ]
+    )
 
 
 def _orbits_to_grow(envelope: np.ndarray, factor: float) -> int | None:
@@ -369,63 +449,103 @@ def claims(out: Path) -> list[Path]:
         return "agrees" if paper == ours else "partly" if paper & ours else "differs"
 
     first = [grid[(0.0, t)].verdicts[1, 1, 0] for t in thetas]
-    rows.append(("m = 0: in-plane mode 1 (a perturbation of the rigid libration) grows steadily "
-                 "at every θ_M",
-                 f"in-plane mode 1, initial speed: {', '.join(sorted(set(first)))} at all "
-                 f"θ_M = 51–61°; the initial-deviation solution stays "
-                 f"{', '.join(sorted({grid[(0.0, t)].verdicts[1, 0, 0] for t in thetas}))} (a cut "
-                 "at θ = 0 leaves the libration energy unchanged to first order)",
-                 "agrees" if set(first) == {"secular"} else "differs"))
+    rows.append(
+        (
+            "m = 0: in-plane mode 1 (a perturbation of the rigid libration) grows steadily "
+            "at every θ_M",
+            f"in-plane mode 1, initial speed: {', '.join(sorted(set(first)))} at all "
+            f"θ_M = 51–61°; the initial-deviation solution stays "
+            f"{', '.join(sorted({grid[(0.0, t)].verdicts[1, 0, 0] for t in thetas}))} (a cut "
+            "at θ = 0 leaves the libration energy unchanged to first order)",
+            "agrees" if set(first) == {"secular"} else "differs",
+        )
+    )
     g2 = _growth(grid, 0.0, "in_plane", 2)
     unstable2 = [t for t in thetas if "unbounded" in grid[(0.0, t)].verdicts[1, :, 1]]
-    rows.append(("m = 0: in-plane mode 2 grows moderately at intermediate θ_M, most near 55° "
-                 "(a resonance), less beyond",
-                 f"unbounded at θ_M = {', '.join(f'{t:g}' for t in unstable2) or 'none'}°; largest "
-                 f"growth {g2.max():.3f} e-folds/orbit at {thetas[int(np.argmax(g2))]:g}°",
-                 "agrees" if unstable2 and abs(thetas[int(np.argmax(g2))] - 55.0) <= 1.0
-                 and 51.0 not in unstable2 and 61.0 not in unstable2 else "partly"))
+    rows.append(
+        (
+            "m = 0: in-plane mode 2 grows moderately at intermediate θ_M, most near 55° "
+            "(a resonance), less beyond",
+            f"unbounded at θ_M = {', '.join(f'{t:g}' for t in unstable2) or 'none'}°; largest "
+            f"growth {g2.max():.3f} e-folds/orbit at {thetas[int(np.argmax(g2))]:g}°",
+            "agrees"
+            if unstable2
+            and abs(thetas[int(np.argmax(g2))] - 55.0) <= 1.0
+            and 51.0 not in unstable2
+            and 61.0 not in unstable2
+            else "partly",
+        )
+    )
     g3, g4 = _growth(grid, 0.0, "in_plane", 3), _growth(grid, 0.0, "in_plane", 4)
     all34 = all("unbounded" in grid[(0.0, t)].verdicts[1, :, k] for t in thetas for k in (2, 3))
     rising = bool(np.all(np.diff(g3) > 0))
-    rows.append(("m = 0: in-plane modes 3 and 4 grow exponentially at every θ_M, faster as θ_M "
-                 "rises; mode 4 less than mode 3",
-                 f"both unbounded at every θ_M: {all34}; mode-3 growth {g3[0]:.3f} → {g3[-1]:.3f} "
-                 f"e-folds/orbit from 51° to 61° (rising throughout: {rising}); mode 4 slower at "
-                 f"{int(np.sum(g4 < g3))} of {len(thetas)} θ_M",
-                 "agrees" if all34 and rising and np.all(g4 < g3) else "partly"))
+    rows.append(
+        (
+            "m = 0: in-plane modes 3 and 4 grow exponentially at every θ_M, faster as θ_M "
+            "rises; mode 4 less than mode 3",
+            f"both unbounded at every θ_M: {all34}; mode-3 growth {g3[0]:.3f} → {g3[-1]:.3f} "
+            f"e-folds/orbit from 51° to 61° (rising throughout: {rising}); mode 4 slower at "
+            f"{int(np.sum(g4 < g3))} of {len(thetas)} θ_M",
+            "agrees" if all34 and rising and np.all(g4 < g3) else "partly",
+        )
+    )
     for m in STABILITY_MASSES_KG:
         ours = _unstable_modes(grid, m)
         paper = PAPER_UNSTABLE_MODES[m]
-        where = "; ".join(f"{d.replace('_', '-')} {k} at {', '.join(f'{t:g}' for t in ts)}°"
-                          for (d, k), ts in sorted(ours.items()))
-        rows.append((f"m = {m:g} kg: the modes 2–6 that grow are: {_describe(paper)}",
-                     f"unbounded modes 2–6: {_describe(set(ours))}" + (f" ({where})" if where
-                                                                      else ""),
-                     judge(paper, set(ours))))
-    fastest = max(((k, t) for k in range(2, 7) for t in thetas),
-                  key=lambda kt: _growth(grid, 0.0, "in_plane", kt[0])[thetas.index(kt[1])])
+        where = "; ".join(
+            f"{d.replace('_', '-')} {k} at {', '.join(f'{t:g}' for t in ts)}°"
+            for (d, k), ts in sorted(ours.items())
+        )
+        rows.append(
+            (
+                f"m = {m:g} kg: the modes 2–6 that grow are: {_describe(paper)}",
+                f"unbounded modes 2–6: {_describe(set(ours))}" + (f" ({where})" if where else ""),
+                judge(paper, set(ours)),
+            )
+        )
+    fastest = max(
+        ((k, t) for k in range(2, 7) for t in thetas),
+        key=lambda kt: _growth(grid, 0.0, "in_plane", kt[0])[thetas.index(kt[1])],
+    )
     env = grid[(0.0, fastest[1])].envelope[1, 1, fastest[0] - 1]
-    rows.append(("m = 0: the fastest-growing mode needs about four orbits to develop (the "
-                 "injection needs about 1.5)",
-                 f"fastest: in-plane mode {fastest[0]} at θ_M = {fastest[1]:g}°, "
-                 f"{_growth(grid, 0.0, 'in_plane', fastest[0])[thetas.index(fastest[1])]:.2f} "
-                 f"e-folds/orbit; ×10 after {_orbits_to_grow(env, 10.0)} orbits, ×100 after "
-                 f"{_orbits_to_grow(env, 100.0)}",
-                 "agrees" if (_orbits_to_grow(env, 10.0) or 99) >= 2 else "differs"))
-    same = [grid[key].verdicts[d, 0, k] == grid[key].verdicts[d, 1, k]
-            for key in grid for d in range(len(DIRECTIONS)) for k in range(6)]
-    rows.append(("Initial speed and initial deviation give the same picture",
-                 f"the verdicts of the {SOLUTIONS[0].replace('_', ' ')} and "
-                 f"{SOLUTIONS[1].replace('_', ' ')} solutions coincide in "
-                 f"{100.0 * np.mean(same):.0f} % of the {len(same)} (case, direction, mode) "
-                 "entries",
-                 "agrees" if np.mean(same) > 0.9 else "partly"))
-    lines = ["# The paper's stability claims against this computation", "",
-             f"Sweep: SEDSAT, m ∈ {{{', '.join(f'{m:g}' for m in STABILITY_MASSES_KG)}}} kg, "
-             f"θ_M = 51…61°, δ = 0, {STABILITY_ORBITS} orbits, 6 modes, both directions and "
-             "solutions. Verdicts as defined in `tether_num.stability.verdict`. Mode 1 is left out "
-             "of the per-mass lists (it is the libration's own perturbation).", "",
-             "| paper | this computation | |", "|---|---|---|"]
+    rows.append(
+        (
+            "m = 0: the fastest-growing mode needs about four orbits to develop (the "
+            "injection needs about 1.5)",
+            f"fastest: in-plane mode {fastest[0]} at θ_M = {fastest[1]:g}°, "
+            f"{_growth(grid, 0.0, 'in_plane', fastest[0])[thetas.index(fastest[1])]:.2f} "
+            f"e-folds/orbit; ×10 after {_orbits_to_grow(env, 10.0)} orbits, ×100 after "
+            f"{_orbits_to_grow(env, 100.0)}",
+            "agrees" if (_orbits_to_grow(env, 10.0) or 99) >= 2 else "differs",
+        )
+    )
+    same = [
+        grid[key].verdicts[d, 0, k] == grid[key].verdicts[d, 1, k]
+        for key in grid
+        for d in range(len(DIRECTIONS))
+        for k in range(6)
+    ]
+    rows.append(
+        (
+            "Initial speed and initial deviation give the same picture",
+            f"the verdicts of the {SOLUTIONS[0].replace('_', ' ')} and "
+            f"{SOLUTIONS[1].replace('_', ' ')} solutions coincide in "
+            f"{100.0 * np.mean(same):.0f} % of the {len(same)} (case, direction, mode) "
+            "entries",
+            "agrees" if np.mean(same) > 0.9 else "partly",
+        )
+    )
+    lines = [
+        "# The paper's stability claims against this computation",
+        "",
+        f"Sweep: SEDSAT, m ∈ {{{', '.join(f'{m:g}' for m in STABILITY_MASSES_KG)}}} kg, "
+        f"θ_M = 51…61°, δ = 0, {STABILITY_ORBITS} orbits, 6 modes, both directions and "
+        "solutions. Verdicts as defined in `tether_num.stability.verdict`. Mode 1 is left out "
+        "of the per-mass lists (it is the libration's own perturbation).",
+        "",
+        "| paper | this computation | |",
+        "|---|---|---|",
+    ]
     lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
     path = out / "claims.md"
     path.write_text("\n".join(lines) + "\n")
@@ -464,8 +584,11 @@ def _scans() -> tuple:
     from .optimize import scan_masses
 
     nu_c = np.linspace(0.0, 720.0, SCAN_POINTS + 1)[1:]
-    return (nu_c, one_cut(SEDSAT, SCAN_THETA_M_DEG, SCAN_DELTA_DEG),
-            tuple(scan_masses(SCAN_MASSES_KG, nu_c, SCAN_THETA_M_DEG, SCAN_DELTA_DEG)))
+    return (
+        nu_c,
+        one_cut(SEDSAT, SCAN_THETA_M_DEG, SCAN_DELTA_DEG),
+        tuple(scan_masses(SCAN_MASSES_KG, nu_c, SCAN_THETA_M_DEG, SCAN_DELTA_DEG)),
+    )
 
 
 @paper_item("fig4", "Fig. 4: maximum lifetime over the cuts and the ideal maximum vs end mass")
@@ -489,9 +612,12 @@ def fig4(out: Path) -> list[Path]:
     ax1.plot(m, columns["one_cut_lifetime_days"], ":", label="one cut (same θ_M, δ)")
     ax1.set_ylabel("lifetime (days)")
     ax1.legend()
-    for key, style, text in (("h_as_km", "-", "apogee"), ("h_ps_km", "-", "perigee"),
-                             ("ideal_h_as_km", "--", "ideal apogee"),
-                             ("ideal_h_ps_km", "--", "ideal perigee")):
+    for key, style, text in (
+        ("h_as_km", "-", "apogee"),
+        ("h_ps_km", "-", "perigee"),
+        ("ideal_h_as_km", "--", "ideal apogee"),
+        ("ideal_h_ps_km", "--", "ideal perigee"),
+    ):
         ax2.plot(m, columns[key], style, label=text)
     ax2.set_ylabel("height of the final orbit (km)")
     ax2.set_xlabel("end mass m (kg)")
@@ -507,17 +633,26 @@ def fig5(out: Path) -> list[Path]:
 
     optima = _optima()
     m = np.array([o.system.end_mass_kg for o in optima])
-    columns = {"m_kg": m, "theta_m_deg": [o.theta_m_deg for o in optima],
-               "delta_deg": [o.delta_deg for o in optima],
-               "nu_c_deg": [o.nu_c_deg for o in optima],
-               "apogee_passage": [o.apogee_passage for o in optima]}
+    columns = {
+        "m_kg": m,
+        "theta_m_deg": [o.theta_m_deg for o in optima],
+        "delta_deg": [o.delta_deg for o in optima],
+        "nu_c_deg": [o.nu_c_deg for o in optima],
+        "apogee_passage": [o.apogee_passage for o in optima],
+    }
     by_mass = {o.system.end_mass_kg: o for o in optima}
-    limits = [tension_limit(SEDSAT.replace(end_mass_kg=mk), by_mass[mk].delta_deg, 720.0)
-              for mk in TENSION_LIMIT_MASSES_KG]
+    limits = [
+        tension_limit(SEDSAT.replace(end_mass_kg=mk), by_mass[mk].delta_deg, 720.0)
+        for mk in TENSION_LIMIT_MASSES_KG
+    ]
     fig, axes = new_figure(3, 1, sharex=True, figsize=(7.0, 8.0))
     axes[0].plot(m, columns["theta_m_deg"], label="optimum")
-    axes[0].plot(TENSION_LIMIT_MASSES_KG, [x.theta_m_deg for x in limits], "o--",
-                 label="tension limit (two orbits)")
+    axes[0].plot(
+        TENSION_LIMIT_MASSES_KG,
+        [x.theta_m_deg for x in limits],
+        "o--",
+        label="tension limit (two orbits)",
+    )
     axes[0].set_ylabel("θ_M (deg)")
     axes[0].legend()
     axes[1].plot(m, columns["delta_deg"])
@@ -527,15 +662,20 @@ def fig5(out: Path) -> list[Path]:
     axes[2].set_ylabel("ν_c (deg; second apogee dashed)")
     axes[2].set_xlabel("end mass m (kg)")
     axes[0].set_title("Cut parameters of the longest life")
-    limit_csv = write_csv(out / "fig5_tension_limit.csv",
-                          {"m_kg": TENSION_LIMIT_MASSES_KG,
-                           "delta_deg": [x.delta_deg for x in limits],
-                           "theta_m_limit_deg": [x.theta_m_deg for x in limits]})
+    limit_csv = write_csv(
+        out / "fig5_tension_limit.csv",
+        {
+            "m_kg": TENSION_LIMIT_MASSES_KG,
+            "delta_deg": [x.delta_deg for x in limits],
+            "theta_m_limit_deg": [x.theta_m_deg for x in limits],
+        },
+    )
     return [save_figure(fig, out / "fig5.png"), write_csv(out / "fig5.csv", columns), limit_csv]
 
 
-def _scan_figure(out: Path, stem: str, title: str, ylabel: str, column: str, values,
-                 one_cut_value: float) -> list[Path]:
+def _scan_figure(
+    out: Path, stem: str, title: str, ylabel: str, column: str, values, one_cut_value: float
+) -> list[Path]:
     """One curve per m against ν_c, with the one-cut value as a reference line."""
     nu_c, _, scans = _scans()
     fig, ax = new_figure(figsize=(8.0, 4.8))
@@ -558,18 +698,30 @@ def _scan_figure(out: Path, stem: str, title: str, ylabel: str, column: str, val
 def fig6(out: Path) -> list[Path]:
     """h_as against ν_c for several m, with the one-cut apogee."""
     _, single, _ = _scans()
-    return _scan_figure(out, "fig6", "Apogee after the second cut (θ_M = 60°, δ = 2°)",
-                        "apogee height h_as (km)", "h_as_km", lambda s: s.second.h_as_km,
-                        float(single.h_a_km))
+    return _scan_figure(
+        out,
+        "fig6",
+        "Apogee after the second cut (θ_M = 60°, δ = 2°)",
+        "apogee height h_as (km)",
+        "h_as_km",
+        lambda s: s.second.h_as_km,
+        float(single.h_a_km),
+    )
 
 
 @paper_item("fig7", "Fig. 7: perigee height of the final orbit vs ν_c (θ_M = 60°, δ = 2°)")
 def fig7(out: Path) -> list[Path]:
     """h_ps against ν_c for several m, with the one-cut perigee."""
     _, single, _ = _scans()
-    return _scan_figure(out, "fig7", "Perigee after the second cut (θ_M = 60°, δ = 2°)",
-                        "perigee height h_ps (km)", "h_ps_km", lambda s: s.second.h_ps_km,
-                        float(single.h_p_km))
+    return _scan_figure(
+        out,
+        "fig7",
+        "Perigee after the second cut (θ_M = 60°, δ = 2°)",
+        "perigee height h_ps (km)",
+        "h_ps_km",
+        lambda s: s.second.h_ps_km,
+        float(single.h_p_km),
+    )
 
 
 @paper_item("fig8", "Fig. 8: satellite lifetime vs ν_c for several end masses (θ_M = 60°, δ = 2°)")
@@ -578,9 +730,15 @@ def fig8(out: Path) -> list[Path]:
     from .lifetime import king_hele
 
     _, single, _ = _scans()
-    return _scan_figure(out, "fig8", "Lifetime after the second cut (θ_M = 60°, δ = 2°)",
-                        "lifetime (days)", "lifetime_days", lambda s: s.lifetime.lifetime_days,
-                        float(king_hele(single, SEDSAT).lifetime_days))
+    return _scan_figure(
+        out,
+        "fig8",
+        "Lifetime after the second cut (θ_M = 60°, δ = 2°)",
+        "lifetime (days)",
+        "lifetime_days",
+        lambda s: s.lifetime.lifetime_days,
+        float(king_hele(single, SEDSAT).lifetime_days),
+    )
 
 
 # --- tension and transverse eigenmodes (Figs. 9–11, Table 1) -------------------------------------
@@ -598,7 +756,9 @@ EIGENFUNCTION_MASSES_KG = (0.0, 1.0, 5.0, 15.0)
 """End masses of the eigenfunction panels (Fig. 11), kg."""
 
 
-@paper_item("fig9", "Fig. 9: tension distribution P(σ) along the 20 km tether (M = 32 kg) for several m")
+@paper_item(
+    "fig9", "Fig. 9: tension distribution P(σ) along the 20 km tether (M = 32 kg) for several m"
+)
 def fig9(out: Path) -> list[Path]:
     """P(σ) for several end masses, sampled at the same fractions of the tether from B."""
     from .tension import tension_distribution
@@ -624,8 +784,9 @@ def fig10(out: Path) -> list[Path]:
     """λ_1…λ_6 against m by the spectral solver."""
     from .modes import eigenvalues
 
-    lambdas = np.array([eigenvalues(SEDSAT.replace(end_mass_kg=m), 6, "spectral").lambdas
-                        for m in EIGEN_MASSES_KG])
+    lambdas = np.array(
+        [eigenvalues(SEDSAT.replace(end_mass_kg=m), 6, "spectral").lambdas for m in EIGEN_MASSES_KG]
+    )
     columns = {"m_kg": EIGEN_MASSES_KG, **{f"lambda_{i + 1}": lambdas[:, i] for i in range(6)}}
     fig, ax = new_figure()
     for i in range(6):
@@ -667,14 +828,19 @@ def table1(out: Path) -> list[Path]:
     """λ_2…λ_6 (λ_1 = 1) from the exact characteristic equation in Ferrers functions."""
     from .modes import eigenvalues
 
-    rows = [(m, *eigenvalues(SEDSAT.replace(end_mass_kg=m), 6, "legendre").lambdas[1:])
-            for m in TABLE1_MASSES_KG]
+    rows = [
+        (m, *eigenvalues(SEDSAT.replace(end_mass_kg=m), 6, "legendre").lambdas[1:])
+        for m in TABLE1_MASSES_KG
+    ]
     header = ("m_kg", *(f"lambda_{i}" for i in range(2, 7)))
     return write_table(out / "table1", header, rows)
 
 
-@paper_item("perturbation", "Table: perturbation series in GS/L (orders 0–8) against the exact "
-            "eigenvalues, SEDSAT with a free end (m = 0)")
+@paper_item(
+    "perturbation",
+    "Table: perturbation series in GS/L (orders 0–8) against the exact "
+    "eigenvalues, SEDSAT with a free end (m = 0)",
+)
 def perturbation_table(out: Path) -> list[Path]:
     """λ_1…λ_6 exact (Ferrers functions) and at order 3, with the relative error of every order."""
     from .modes import eigenvalues
@@ -682,8 +848,14 @@ def perturbation_table(out: Path) -> list[Path]:
 
     exact = eigenvalues(SEDSAT, 6, "legendre").lambdas
     series = [eigenvalue_series(SEDSAT.sigma_s, k) for k in EIGENVALUE_ORDERS]
-    rows = [(i + 1, exact[i], float(series[3][i]),
-             *(float(s[i] / exact[i] - 1.0) for s in series)) for i in range(6)]
-    header = ("mode", "lambda_exact", "lambda_order3",
-              *(f"rel_error_order{k}" for k in EIGENVALUE_ORDERS))
+    rows = [
+        (i + 1, exact[i], float(series[3][i]), *(float(s[i] / exact[i] - 1.0) for s in series))
+        for i in range(6)
+    ]
+    header = (
+        "mode",
+        "lambda_exact",
+        "lambda_order3",
+        *(f"rel_error_order{k}" for k in EIGENVALUE_ORDERS),
+    )
     return write_table(out / "perturbation", header, rows)

@@ -1,4 +1,4 @@
-"""Perturbation solution of the transverse modes of a light tether with a free end (SPEC §9).
+"""Perturbation solution of the transverse modes of a light tether with a free end (docs/model.md §9).
 
 For m = 0 the modes depend on the masses only through s = GS/L = σ_S, which is small for a
 satellite much heavier than its tether. As s → 0 the mode i tends to the Legendre polynomial
@@ -21,6 +21,7 @@ from ._generated import perturbation as generated
 from .errors import ParameterError
 from .system import TetherSystem
 from .tension import mass_ratios, tether_abscissa
+from .validation import check_integer
 
 N_MODES = len(generated.EIGENVALUES[0](0.0))
 """Modes covered by the generated series (1…6)."""
@@ -33,18 +34,11 @@ DEFAULT_ORDER = 3
 
 
 def _check_order(order: int, allowed: tuple[int, ...], what: str) -> int:
-    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order not in allowed:
-        raise ParameterError(f"order = {order!r} is out of range for the {what}: allowed integers "
-                             f"{allowed[0]}…{allowed[-1]}")
-    return int(order)
+    return check_integer("order", order, allowed[0], allowed[-1], what=what)
 
 
 def _check_modes(n_modes: int) -> int:
-    if isinstance(n_modes, bool) or not isinstance(n_modes, (int, np.integer)) \
-            or not 1 <= n_modes <= N_MODES:
-        raise ParameterError(f"n_modes = {n_modes!r} is out of range for the perturbation solution: "
-                             f"allowed integers 1…{N_MODES}")
-    return int(n_modes)
+    return check_integer("n_modes", n_modes, 1, N_MODES, what="perturbation solution")
 
 
 def _stack(values: tuple, argument: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -53,7 +47,9 @@ def _stack(values: tuple, argument: NDArray[np.float64]) -> NDArray[np.float64]:
     Outputs that do not depend on the argument (λ_1 = 1, the order-0 eigenvalues) come out of the
     generated code as plain numbers.
     """
-    return np.array(np.broadcast_arrays(argument, *(np.asarray(v, dtype=float) for v in values))[1:])
+    return np.array(
+        np.broadcast_arrays(argument, *(np.asarray(v, dtype=float) for v in values))[1:]
+    )
 
 
 def eigenvalue_series(gs_over_l: ArrayLike, order: int = DEFAULT_ORDER) -> NDArray[np.float64]:
@@ -76,8 +72,9 @@ def eigenvalue_series(gs_over_l: ArrayLike, order: int = DEFAULT_ORDER) -> NDArr
     return _stack(generated.EIGENVALUES[order](s), s)
 
 
-def eigenfunction_series(x: ArrayLike, gs_over_l: float,
-                         order: int = EIGENFUNCTION_ORDERS[-1]) -> NDArray[np.float64]:
+def eigenfunction_series(
+    x: ArrayLike, gs_over_l: float, order: int = EIGENFUNCTION_ORDERS[-1]
+) -> NDArray[np.float64]:
     """Ψ_1…Ψ_6(x) of a free-end tether, truncated after s^order, normalised Ψ = 1 at the free end.
 
     Parameters
@@ -99,7 +96,9 @@ def eigenfunction_series(x: ArrayLike, gs_over_l: float,
     return _stack(generated.EIGENFUNCTIONS[order](x, float(gs_over_l)), x)
 
 
-def end_value_series(gs_over_l: ArrayLike, order: int = EIGENVALUE_ORDERS[-1]) -> NDArray[np.float64]:
+def end_value_series(
+    gs_over_l: ArrayLike, order: int = EIGENVALUE_ORDERS[-1]
+) -> NDArray[np.float64]:
     """Ψ_1…Ψ_6 at the satellite end S, normalised Ψ = 1 at the free end, truncated after s^order.
 
     S tends to a node of the higher modes as s → 0 (Ψ(σ_S) = O(s)), so the truncated eigenfunction
@@ -127,14 +126,17 @@ def _free_end_parameter(system: TetherSystem) -> float:
     """s = GS/L of a free-end system; ParameterError for an end mass or a massless tether."""
     mass_ratios(system)
     if system.end_mass_kg != 0.0:
-        raise ParameterError(f"end_mass_kg = {system.end_mass_kg!r} is out of range for the "
-                             "perturbation solution, which is derived for a free end: allowed 0 kg "
-                             "(use the spectral, shooting or legendre method for m > 0)")
+        raise ParameterError(
+            f"end_mass_kg = {system.end_mass_kg!r} is out of range for the "
+            "perturbation solution, which is derived for a free end: allowed 0 kg "
+            "(use the spectral, shooting or legendre method for m > 0)"
+        )
     return system.sigma_s
 
 
-def perturbation_eigenvalues(system: TetherSystem, n_modes: int,
-                             order: int = DEFAULT_ORDER) -> NDArray[np.float64]:
+def perturbation_eigenvalues(
+    system: TetherSystem, n_modes: int, order: int = DEFAULT_ORDER
+) -> NDArray[np.float64]:
     """λ_1…λ_n of a free-end system (m = 0) from the perturbation series to O((GS/L)^order).
 
     Raises
@@ -146,8 +148,9 @@ def perturbation_eigenvalues(system: TetherSystem, n_modes: int,
     return eigenvalue_series(_free_end_parameter(system), order)[:n_modes]
 
 
-def perturbation_modes(system: TetherSystem, n_modes: int, sigma: ArrayLike,
-                       order: int = DEFAULT_ORDER) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def perturbation_modes(
+    system: TetherSystem, n_modes: int, sigma: ArrayLike, order: int = DEFAULT_ORDER
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Eigenvalues to O(s^order) and eigenfunctions to O(s^min(order, 2)), normalised Ψ(σ_S) = 1.
 
     The shapes are the free-end-normalised series divided by :func:`end_value_series` at full order,

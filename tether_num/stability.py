@@ -1,4 +1,4 @@
-"""Stability of the tether's transverse oscillations during the libration (SPEC §10, Eq. 9).
+"""Stability of the tether's transverse oscillations during the libration (docs/model.md §10, Eq. 9).
 
 Between the cuts the transverse deviations separate into eigenfunctions of the tether (Φ = Ψ, with
 eigenvalues λ_i, see :mod:`tether_num.modes`) times time factors obeying, in true anomaly ν,
@@ -35,6 +35,7 @@ from .injection import FirstCut, first_cut
 from .sweep import parallel_map
 from .system import TetherSystem
 from .tension import time_factor
+from .validation import check_integer
 
 DIRECTIONS = ("out_of_plane", "in_plane")
 """Directions of the transverse deviation: η (out of plane, E) and ζ (in plane, Z)."""
@@ -59,6 +60,7 @@ MAX_STEPS_PER_ORBIT = 2_000_000
 
 
 # --- the equations -------------------------------------------------------------------------------
+
 
 def coefficients(nu, theta, dtheta, e):
     """Coefficients of Eq. 9 at (ν, θ, θ'), for scalars or arrays.
@@ -94,17 +96,18 @@ def initial_state(theta0: float, dtheta0: float, n_modes: int) -> np.ndarray:
     x = np.zeros(4 * n_modes)
     v = np.zeros(4 * n_modes)
     for d in range(2):
-        x[(2 * d) * n_modes:(2 * d + 1) * n_modes] = 1.0      # initial deviation
-        v[(2 * d + 1) * n_modes:(2 * d + 2) * n_modes] = 1.0  # initial speed
+        x[(2 * d) * n_modes : (2 * d + 1) * n_modes] = 1.0  # initial deviation
+        v[(2 * d + 1) * n_modes : (2 * d + 2) * n_modes] = 1.0  # initial speed
     return np.concatenate(([theta0, dtheta0], x, v))
 
 
-def time_equations_rhs(nu: float, y: np.ndarray, e: float, lam: np.ndarray,
-                       out_of_plane: np.ndarray) -> np.ndarray:
+def time_equations_rhs(
+    nu: float, y: np.ndarray, e: float, lam: np.ndarray, out_of_plane: np.ndarray
+) -> np.ndarray:
     """Right-hand side of Eq. 9 for the state layout of :func:`initial_state` (numpy)."""
     m = lam.size
     kappa, damping, accel, g, h = coefficients(nu, y[0], y[1], e)
-    x, v = y[2:2 + m], y[2 + m:]
+    x, v = y[2 : 2 + m], y[2 + m :]
     stiffness = lam * g + np.where(out_of_plane > 0, 1.0 / kappa, -h)
     return np.concatenate(([y[1], accel], v, damping * v - stiffness * x))
 
@@ -153,6 +156,7 @@ def orbit_peaks(nu: np.ndarray, x: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 # --- compiled integrator (numba) ------------------------------------------------------------------
 
+
 @lru_cache(maxsize=1)
 def _compiled():
     """The numba kernels, compiled on first use (None when numba is not installed)."""
@@ -165,8 +169,18 @@ def _compiled():
     globals_ = {"time_factor": factor, "np": np}
     coeffs = jit(_rebind(coefficients, globals_))
     peaks = jit(orbit_peaks)
-    march = jit(_rebind(_march_orbits, {"np": np, "math": math, "coefficients": coeffs,
-                                        "orbit_peaks": peaks, "time_factor": factor}))
+    march = jit(
+        _rebind(
+            _march_orbits,
+            {
+                "np": np,
+                "math": math,
+                "coefficients": coeffs,
+                "orbit_peaks": peaks,
+                "time_factor": factor,
+            },
+        )
+    )
     return march
 
 
@@ -177,8 +191,7 @@ def _rebind(func, namespace):
     return types.FunctionType(func.__code__, {**func.__globals__, **namespace}, func.__name__)
 
 
-def _march_orbits(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol, a, b, c, e3, e5,
-                  max_steps):
+def _march_orbits(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol, a, b, c, e3, e5, max_steps):
     """DOP853 over ``orbits`` orbits from ν_0, with scipy's tableau, error norm and step control.
 
     Returns (peaks (K, m), end states (K, n), min G per orbit (K,), steps taken); a negative step
@@ -276,9 +289,9 @@ def _march_orbits(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol, a, b, c, e3
                 ys = grown_ys
             nus[count] = nu
             ys[count] = y
-        seg_nu = nus[:count + 1]
-        seg = ys[:count + 1]
-        peaks[orbit] = orbit_peaks(seg_nu, seg[:, 2:2 + m], seg[:, 2 + m:])
+        seg_nu = nus[: count + 1]
+        seg = ys[: count + 1]
+        peaks[orbit] = orbit_peaks(seg_nu, seg[:, 2 : 2 + m], seg[:, 2 + m :])
         gmin[orbit] = np.min(time_factor(seg[:, 0], seg[:, 1], e, seg_nu))
         ends[orbit] = y
     return peaks, ends, gmin, total
@@ -293,12 +306,20 @@ def _march_numpy(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol):
     y, total = y0.copy(), 0
     for orbit in range(orbits):
         span = (nu0 + 2.0 * math.pi * orbit, nu0 + 2.0 * math.pi * (orbit + 1))
-        sol = solve_ivp(time_equations_rhs, span, y, method="DOP853", rtol=rtol, atol=atol,
-                        args=(e, lam, out_of_plane))
+        sol = solve_ivp(
+            time_equations_rhs,
+            span,
+            y,
+            method="DOP853",
+            rtol=rtol,
+            atol=atol,
+            args=(e, lam, out_of_plane),
+        )
         if not sol.success:
-            raise IntegrationError(f"time equations: integration failed in orbit {orbit + 1}: "
-                                   f"{sol.message}")
-        peaks[orbit] = orbit_peaks(sol.t, sol.y[2:2 + m].T, sol.y[2 + m:].T)
+            raise IntegrationError(
+                f"time equations: integration failed in orbit {orbit + 1}: {sol.message}"
+            )
+        peaks[orbit] = orbit_peaks(sol.t, sol.y[2 : 2 + m].T, sol.y[2 + m :].T)
         gmin[orbit] = np.min(time_factor(sol.y[0], sol.y[1], e, sol.t))
         y = sol.y[:, -1]
         ends[orbit] = y
@@ -312,6 +333,7 @@ def numba_available() -> bool:
 
 
 # --- results and verdicts -------------------------------------------------------------------------
+
 
 def growth_rate(envelope: np.ndarray) -> float:
     """Least-squares slope of ln(envelope) against orbit number: e-folds per orbit."""
@@ -408,8 +430,10 @@ class Stability:
         growth, words = self.growth_per_orbit, self.verdicts
 
         def nested(values, leaf):
-            return {d: {s: leaf(values[i, j]) for j, s in enumerate(SOLUTIONS)}
-                    for i, d in enumerate(DIRECTIONS)}
+            return {
+                d: {s: leaf(values[i, j]) for j, s in enumerate(SOLUTIONS)}
+                for i, d in enumerate(DIRECTIONS)
+            }
 
         return {
             "m_kg": self.first.system.end_mass_kg,
@@ -428,10 +452,17 @@ class Stability:
         }
 
 
-def integrate_time_equations(e: float, nu0_rad: float, theta0_rad: float, dtheta0: float,
-                             lambdas: Sequence[float], orbits: int = 100,
-                             rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
-                             integrator: str = "auto") -> tuple:
+def integrate_time_equations(
+    e: float,
+    nu0_rad: float,
+    theta0_rad: float,
+    dtheta0: float,
+    lambdas: Sequence[float],
+    orbits: int = 100,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+    integrator: str = "auto",
+) -> tuple:
     """Integrate Eq. 9 for given orbit, libration start and eigenvalues.
 
     Parameters
@@ -457,10 +488,10 @@ def integrate_time_equations(e: float, nu0_rad: float, theta0_rad: float, dtheta
     """
     lam = np.asarray(lambdas, dtype=float)
     if lam.ndim != 1 or lam.size < 1 or not np.all(np.isfinite(lam)) or np.any(lam <= 0):
-        raise ParameterError(f"lambdas must be one or more finite positive eigenvalues, got "
-                             f"{lambdas!r}")
-    if isinstance(orbits, bool) or not isinstance(orbits, (int, np.integer)) or orbits < 1:
-        raise ParameterError(f"orbits = {orbits!r} is out of range: allowed an integer >= 1")
+        raise ParameterError(
+            f"lambdas must be one or more finite positive eigenvalues, got {lambdas!r}"
+        )
+    check_integer("orbits", orbits, 1)
     if not 0.0 <= e < 1.0:
         raise ParameterError(f"eccentricity e = {e!r} is out of range: allowed [0, 1)")
     if not (0 < rtol < 1 and 0 < atol < 1):
@@ -476,18 +507,32 @@ def integrate_time_equations(e: float, nu0_rad: float, theta0_rad: float, dtheta
     with np.errstate(all="ignore"):
         if march is not None:
             peaks, ends, gmin, steps = march(
-                float(nu0_rad), y0, float(e), cols, out_of_plane, int(orbits), float(rtol),
-                float(atol), dop853.A[:dop853.N_STAGES, :dop853.N_STAGES], dop853.B,
-                dop853.C[:dop853.N_STAGES], dop853.E3, dop853.E5,
-                int(orbits) * MAX_STEPS_PER_ORBIT)
+                float(nu0_rad),
+                y0,
+                float(e),
+                cols,
+                out_of_plane,
+                int(orbits),
+                float(rtol),
+                float(atol),
+                dop853.A[: dop853.N_STAGES, : dop853.N_STAGES],
+                dop853.B,
+                dop853.C[: dop853.N_STAGES],
+                dop853.E3,
+                dop853.E5,
+                int(orbits) * MAX_STEPS_PER_ORBIT,
+            )
             if steps < 0:
-                raise IntegrationError("time equations: the step size collapsed or the step "
-                                       "budget ran out (is the tether slack or the solution "
-                                       "overflowing?)")
+                raise IntegrationError(
+                    "time equations: the step size collapsed or the step "
+                    "budget ran out (is the tether slack or the solution "
+                    "overflowing?)"
+                )
             used = "numba"
         else:
-            peaks, ends, gmin, steps = _march_numpy(nu0_rad, y0, e, cols, out_of_plane,
-                                                    int(orbits), rtol, atol)
+            peaks, ends, gmin, steps = _march_numpy(
+                nu0_rad, y0, e, cols, out_of_plane, int(orbits), rtol, atol
+            )
             used = "numpy"
     if not (np.all(np.isfinite(peaks)) and np.all(np.isfinite(ends))):
         raise IntegrationError("time equations: the solution overflowed (non-finite amplitudes)")
@@ -495,9 +540,17 @@ def integrate_time_equations(e: float, nu0_rad: float, theta0_rad: float, dtheta
     return envelope, ends, gmin, used, int(steps)
 
 
-def stability(system: TetherSystem, theta_m_deg: float, orbits: int = 100, n_modes: int = 6,
-              delta_deg: float = 0.0, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
-              integrator: str = "auto", eigen_method: str = "spectral") -> Stability:
+def stability(
+    system: TetherSystem,
+    theta_m_deg: float,
+    orbits: int = 100,
+    n_modes: int = 6,
+    delta_deg: float = 0.0,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+    integrator: str = "auto",
+    eigen_method: str = "spectral",
+) -> Stability:
     """Envelopes and verdicts of the first ``n_modes`` transverse modes after the first cut.
 
     Parameters
@@ -529,14 +582,25 @@ def stability(system: TetherSystem, theta_m_deg: float, orbits: int = 100, n_mod
     first = first_cut(system, theta_m_deg, delta_deg)
     lambdas = np.asarray(eigenvalues(system, n_modes, method=eigen_method).lambdas, dtype=float)
     envelope, ends, gmin, used, steps = integrate_time_equations(
-        first.e, first.nu_i_rad, first.theta0_rad, first.dtheta0, lambdas, orbits, rtol, atol,
-        integrator)
+        first.e,
+        first.nu_i_rad,
+        first.theta0_rad,
+        first.dtheta0,
+        lambdas,
+        orbits,
+        rtol,
+        atol,
+        integrator,
+    )
     result = Stability(first, lambdas, int(orbits), envelope, ends, gmin, used, rtol, atol, steps)
     if result.slack:
-        warnings.warn(f"the tether goes slack (G <= 0) in orbit {result.valid_orbits + 1} at "
-                      f"theta_M = {theta_m_deg:g} deg, m = {system.end_mass_kg:g} kg: verdicts "
-                      f"use the {result.valid_orbits} taut orbits only", ValidityWarning,
-                      stacklevel=2)
+        warnings.warn(
+            f"the tether goes slack (G <= 0) in orbit {result.valid_orbits + 1} at "
+            f"theta_M = {theta_m_deg:g} deg, m = {system.end_mass_kg:g} kg: verdicts "
+            f"use the {result.valid_orbits} taut orbits only",
+            ValidityWarning,
+            stacklevel=2,
+        )
     return result
 
 
@@ -547,9 +611,14 @@ def _stability_case(system: TetherSystem, options: dict, case: tuple[float, floa
         return stability(system.replace(end_mass_kg=end_mass_kg), theta_m_deg, **options)
 
 
-def stability_sweep(system: TetherSystem, end_masses_kg: Sequence[float],
-                    theta_m_deg: Sequence[float], executor: Executor | None = None,
-                    progress: bool = True, **options) -> list[Stability]:
+def stability_sweep(
+    system: TetherSystem,
+    end_masses_kg: Sequence[float],
+    theta_m_deg: Sequence[float],
+    executor: Executor | None = None,
+    progress: bool = True,
+    **options,
+) -> list[Stability]:
     """:func:`stability` over the grid of end masses × amplitudes (masses vary slowest).
 
     Parameters
@@ -573,14 +642,21 @@ def stability_sweep(system: TetherSystem, end_masses_kg: Sequence[float],
     """
 
     cases = [(float(m), float(t)) for m in end_masses_kg for t in theta_m_deg]
-    results = parallel_map(partial(_stability_case, system, options), cases, executor=executor,
-                           progress=progress, desc="stability")
-    slack = [f"(m = {m:g} kg, theta_M = {t:g} deg)" for (m, t), r in zip(cases, results)
-             if r.slack]
+    results = parallel_map(
+        partial(_stability_case, system, options),
+        cases,
+        executor=executor,
+        progress=progress,
+        desc="stability",
+    )
+    slack = [f"(m = {m:g} kg, theta_M = {t:g} deg)" for (m, t), r in zip(cases, results) if r.slack]
     if slack:
-        warnings.warn(f"the tether goes slack (G <= 0) in {len(slack)} of {len(cases)} cases: "
-                      f"{', '.join(slack)}; their verdicts use the taut orbits only",
-                      ValidityWarning, stacklevel=2)
+        warnings.warn(
+            f"the tether goes slack (G <= 0) in {len(slack)} of {len(cases)} cases: "
+            f"{', '.join(slack)}; their verdicts use the taut orbits only",
+            ValidityWarning,
+            stacklevel=2,
+        )
     return results
 
 
@@ -602,11 +678,18 @@ def stability_table(results: Sequence[Stability]) -> tuple[list[str], list[list]
     rows = []
     for r in results:
         words, growth = r.verdicts, r.growth_per_orbit
-        row = [r.first.system.end_mass_kg, r.first.theta_m_deg, round(r.first.e, 8), r.slack,
-               r.valid_orbits]
+        row = [
+            r.first.system.end_mass_kg,
+            r.first.theta_m_deg,
+            round(r.first.e, 8),
+            r.slack,
+            r.valid_orbits,
+        ]
         for i in range(2):
             for j in range(2):
-                row += ["".join(VERDICT_CODES[w] for w in words[i, j]),
-                        round(float(np.max(growth[i, j].astype(float))), 5)]
+                row += [
+                    "".join(VERDICT_CODES[w] for w in words[i, j]),
+                    round(float(np.max(growth[i, j].astype(float))), 5),
+                ]
         rows.append(row)
     return header, rows

@@ -19,9 +19,13 @@ Item = TypeVar("Item")
 Result = TypeVar("Result")
 
 
-def parallel_map(func: Callable[[Item], Result], items: Iterable[Item],
-                 executor: Executor | None = None, progress: bool = True,
-                 desc: str | None = None) -> list[Result]:
+def parallel_map(
+    func: Callable[[Item], Result],
+    items: Iterable[Item],
+    executor: Executor | None = None,
+    progress: bool = True,
+    desc: str | None = None,
+) -> list[Result]:
     """``[func(x) for x in items]``, optionally on an executor, with a tqdm progress bar.
 
     Parameters

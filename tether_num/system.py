@@ -3,7 +3,7 @@
 The tethered system (TS) is the satellite S (mass M) at one end of a uniform tether of mass ρL and
 length L, and an end mass m at the other end B. Before the first cut B sits at the deploying craft O,
 which moves on a circular orbit of radius R_O. The abscissa σ runs along the tether from the TS centre
-of mass G toward S, in units of L (SPEC §1).
+of mass G toward S, in units of L (docs/model.md §1).
 """
 
 from __future__ import annotations
@@ -13,6 +13,7 @@ from dataclasses import asdict, dataclass, replace
 
 from .constants import MU_KM3_S2, R_E_KM
 from .errors import ParameterError
+from .validation import check_number
 
 MAX_LENGTH_FRACTION = 0.1
 """Largest tether length as a fraction of R_O: the rigid gravity-gradient model assumes L ≪ R_O."""
@@ -54,21 +55,33 @@ class TetherSystem:
     def __post_init__(self) -> None:
         for name in self.__dataclass_fields__:
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ParameterError(f"{name} must be a finite number, got {value!r}")
-            object.__setattr__(self, name, float(value))
+            object.__setattr__(self, name, check_number(name, value))
         _require(self.sat_mass_kg > 0, "sat_mass_kg", self.sat_mass_kg, "> 0")
         _require(self.end_mass_kg >= 0, "end_mass_kg", self.end_mass_kg, ">= 0")
         _require(self.tether_mass_kg >= 0, "tether_mass_kg", self.tether_mass_kg, ">= 0")
-        _require(self.orbit_radius_km > R_E_KM, "orbit_radius_km", self.orbit_radius_km,
-                 f"> R_E = {R_E_KM} km")
+        _require(
+            self.orbit_radius_km > R_E_KM,
+            "orbit_radius_km",
+            self.orbit_radius_km,
+            f"> R_E = {R_E_KM} km",
+        )
         limit = MAX_LENGTH_FRACTION * self.orbit_radius_km
-        _require(0 < self.length_km <= limit, "length_km", self.length_km,
-                 f"in (0, {limit:.6g}] km (at most {MAX_LENGTH_FRACTION} R_O: the model assumes L << R_O)")
-        _require(0 <= self.inclination_deg <= 180, "inclination_deg", self.inclination_deg, "in [0, 180]")
+        _require(
+            0 < self.length_km <= limit,
+            "length_km",
+            self.length_km,
+            f"in (0, {limit:.6g}] km (at most {MAX_LENGTH_FRACTION} R_O: the model assumes L << R_O)",
+        )
+        _require(
+            0 <= self.inclination_deg <= 180, "inclination_deg", self.inclination_deg, "in [0, 180]"
+        )
         _require(self.ballistic_kg_m2 > 0, "ballistic_kg_m2", self.ballistic_kg_m2, "> 0")
-        _require(self.exospheric_temperature_K > 0, "exospheric_temperature_K",
-                 self.exospheric_temperature_K, "> 0")
+        _require(
+            self.exospheric_temperature_K > 0,
+            "exospheric_temperature_K",
+            self.exospheric_temperature_K,
+            "> 0",
+        )
 
     def replace(self, **changes: float) -> TetherSystem:
         """Return a copy with some parameters changed (validated again)."""

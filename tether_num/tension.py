@@ -1,4 +1,4 @@
-"""Tension along the tether (SPEC §8).
+"""Tension along the tether (docs/model.md §8).
 
 The nondimensional tension F = T/(ρ n² L²) separates into a time factor G(ν), set by the libration,
 and a space factor P(σ), set by the mass geometry alone:
@@ -93,12 +93,17 @@ def tether_abscissa(system: TetherSystem, sigma: ArrayLike) -> NDArray[np.float6
     """
     values = np.asarray(sigma, dtype=float)
     low, high = system.sigma_b, system.sigma_s
-    outside = (~np.isfinite(values) | (values < low - ABSCISSA_TOLERANCE)
-               | (values > high + ABSCISSA_TOLERANCE))
+    outside = (
+        ~np.isfinite(values)
+        | (values < low - ABSCISSA_TOLERANCE)
+        | (values > high + ABSCISSA_TOLERANCE)
+    )
     if np.any(outside):
         bad = float(values[outside].flat[0])
-        raise ParameterError(f"sigma = {bad!r} is out of range: allowed [sigma_B, sigma_S] = "
-                             f"[{low:.15g}, {high:.15g}]")
+        raise ParameterError(
+            f"sigma = {bad!r} is out of range: allowed [sigma_B, sigma_S] = "
+            f"[{low:.15g}, {high:.15g}]"
+        )
     return np.clip(values, low, high)
 
 
@@ -146,8 +151,9 @@ THETA_M_MAX_DEG = 89.9
 """Top of the θ_M range searched for the tension limit, degrees."""
 
 
-def time_factor(theta_rad: ArrayLike, dtheta: ArrayLike, e: float,
-                nu_rad: ArrayLike) -> NDArray[np.float64]:
+def time_factor(
+    theta_rad: ArrayLike, dtheta: ArrayLike, e: float, nu_rad: ArrayLike
+) -> NDArray[np.float64]:
     """Time factor of the tension, G = (1 + θ')² − (1 − 3 cos²θ)/κ, κ = 1 + e cos ν.
 
     Centrifugal minus gravity-gradient load at unit distance from G, in units of ν̇² (' = d/dν);
@@ -172,8 +178,9 @@ def libration_time_factor(lib: Libration, nu_rad: ArrayLike) -> NDArray[np.float
     return time_factor(theta, dtheta, lib.first.e, nu_rad)
 
 
-def _time_factor_minima(solution: OdeSolution, e: float, nu0: float,
-                        nu1: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _time_factor_minima(
+    solution: OdeSolution, e: float, nu0: float, nu1: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Candidates for the minimum of G on [ν0, ν1]: both ends and every interior local minimum.
 
     G is sampled every TIME_FACTOR_STEP_RAD and each discrete minimum refined to the vertex of the
@@ -213,9 +220,12 @@ class SlackCheck:
 
     def to_dict(self) -> dict:
         """JSON-ready {nu_c_deg, min_time_factor, nu_min_deg, taut}."""
-        return {"nu_c_deg": jsonable(np.degrees(self.nu_c_rad)),
-                "min_time_factor": jsonable(self.min_time_factor),
-                "nu_min_deg": jsonable(np.degrees(self.nu_min_rad)), "taut": jsonable(self.taut)}
+        return {
+            "nu_c_deg": jsonable(np.degrees(self.nu_c_rad)),
+            "min_time_factor": jsonable(self.min_time_factor),
+            "nu_min_deg": jsonable(np.degrees(self.nu_min_rad)),
+            "taut": jsonable(self.taut),
+        }
 
 
 def slack_check(lib: Libration, nu_c_rad: ArrayLike) -> SlackCheck:
@@ -234,8 +244,9 @@ def slack_check(lib: Libration, nu_c_rad: ArrayLike) -> SlackCheck:
     """
     nu_c = np.asarray(nu_c_rad, dtype=float)
     g_c = libration_time_factor(lib, nu_c)
-    nu_min, g_min = _time_factor_minima(lib.solution, lib.first.e, lib.first.nu_i_rad,
-                                        lib.nu_end_rad)
+    nu_min, g_min = _time_factor_minima(
+        lib.solution, lib.first.e, lib.first.nu_i_rad, lib.nu_end_rad
+    )
     running = np.minimum.accumulate(g_min)
     where = nu_min[np.maximum.accumulate(np.where(g_min == running, np.arange(g_min.size), 0))]
     j = np.searchsorted(nu_min, nu_c, side="right") - 1
@@ -266,9 +277,13 @@ class TensionLimit:
 
     def to_dict(self) -> dict:
         """JSON-ready {theta_m_deg, delta_deg, nu_end_deg, nu_slack_deg, m_kg}."""
-        return {"theta_m_deg": self.theta_m_deg, "delta_deg": self.delta_deg,
-                "nu_end_deg": self.nu_end_deg, "nu_slack_deg": self.nu_slack_deg,
-                "m_kg": self.end_mass_kg}
+        return {
+            "theta_m_deg": self.theta_m_deg,
+            "delta_deg": self.delta_deg,
+            "nu_end_deg": self.nu_end_deg,
+            "nu_slack_deg": self.nu_slack_deg,
+            "m_kg": self.end_mass_kg,
+        }
 
 
 def _first_zero(min_g, low_deg: float, high_deg: float) -> float:
@@ -276,14 +291,18 @@ def _first_zero(min_g, low_deg: float, high_deg: float) -> float:
     grid = np.arange(low_deg, high_deg, THETA_M_SCAN_STEP_DEG)
     previous = grid[0]
     if min_g(previous) <= 0:
-        raise IntegrationError(f"the tether is already slack at theta_m = {previous:g} deg: no "
-                               f"tension limit in [{low_deg:g}, {high_deg:g}] deg")
+        raise IntegrationError(
+            f"the tether is already slack at theta_m = {previous:g} deg: no "
+            f"tension limit in [{low_deg:g}, {high_deg:g}] deg"
+        )
     for theta_m in np.append(grid[1:], high_deg):
         if min_g(theta_m) <= 0:
             return brentq(min_g, previous, theta_m, xtol=1e-10, rtol=1e-14)
         previous = theta_m
-    raise IntegrationError(f"the tether stays taut up to theta_m = {high_deg:g} deg: no tension "
-                           f"limit in [{low_deg:g}, {high_deg:g}] deg")
+    raise IntegrationError(
+        f"the tether stays taut up to theta_m = {high_deg:g} deg: no tension "
+        f"limit in [{low_deg:g}, {high_deg:g}] deg"
+    )
 
 
 def circular_tension_limit(nu_span_rad: float = 2.0 * math.pi) -> TensionLimit:
@@ -293,9 +312,11 @@ def circular_tension_limit(nu_span_rad: float = 2.0 * math.pi) -> TensionLimit:
     θ' = √3 sin θ_M over ``nu_span_rad`` (one orbit holds a full libration period for θ_M < 80°),
     and θ_M is solved for min G = 0. Compare :data:`CIRCULAR_TENSION_LIMIT_DEG`.
     """
+
     def swing(theta_m: float) -> OdeSolution:
-        return integrate_libration(0.0, 0.0, 0.0, math.sqrt(3.0) * math.sin(math.radians(theta_m)),
-                                   nu_span_rad)
+        return integrate_libration(
+            0.0, 0.0, 0.0, math.sqrt(3.0) * math.sin(math.radians(theta_m)), nu_span_rad
+        )
 
     def min_g(theta_m: float) -> float:
         return float(np.min(_time_factor_minima(swing(theta_m), 0.0, 0.0, nu_span_rad)[1]))
@@ -305,8 +326,9 @@ def circular_tension_limit(nu_span_rad: float = 2.0 * math.pi) -> TensionLimit:
     return TensionLimit(theta_m, 0.0, None, math.degrees(nu[np.argmin(g)]), None)
 
 
-def tension_limit(system: TetherSystem, delta_deg: float = 2.0,
-                  nu_end_deg: float = DEFAULT_SPAN_DEG) -> TensionLimit:
+def tension_limit(
+    system: TetherSystem, delta_deg: float = 2.0, nu_end_deg: float = DEFAULT_SPAN_DEG
+) -> TensionLimit:
     """The θ_M at which the tether first goes slack between the cuts, in G's elliptic orbit.
 
     For each θ_M the first cut at δ sets G's orbit and the libration (Eq. 2), integrated to ν_end;
@@ -333,14 +355,21 @@ def tension_limit(system: TetherSystem, delta_deg: float = 2.0,
         For |δ| ≥ 89.9° or ν_end before the first cut.
     """
     if not (math.isfinite(delta_deg) and abs(delta_deg) < THETA_M_MAX_DEG):
-        raise ParameterError(f"delta_deg = {delta_deg!r} is out of range: allowed |delta| < "
-                             f"{THETA_M_MAX_DEG:g}")
+        raise ParameterError(
+            f"delta_deg = {delta_deg!r} is out of range: allowed |delta| < {THETA_M_MAX_DEG:g}"
+        )
 
     def check(theta_m: float) -> SlackCheck:
         lib = libration(first_cut(system, theta_m, delta_deg), nu_end_deg)
         return slack_check(lib, lib.nu_end_rad)
 
-    theta_m = _first_zero(lambda t: check(t).min_time_factor, abs(float(delta_deg)),
-                          THETA_M_MAX_DEG)
-    return TensionLimit(theta_m, float(delta_deg), float(nu_end_deg),
-                        math.degrees(check(theta_m).nu_min_rad), system.end_mass_kg)
+    theta_m = _first_zero(
+        lambda t: check(t).min_time_factor, abs(float(delta_deg)), THETA_M_MAX_DEG
+    )
+    return TensionLimit(
+        theta_m,
+        float(delta_deg),
+        float(nu_end_deg),
+        math.degrees(check(theta_m).nu_min_rad),
+        system.end_mass_kg,
+    )

@@ -1,4 +1,4 @@
-"""ε-expansions of the orbits after the first and the second cut (SPEC §3, §5).
+"""ε-expansions of the orbits after the first and the second cut (docs/model.md §3, §5).
 
 Everything is nondimensional: lengths in R_O, times in 1/ω_O, so μ = 1 and the deploying craft O moves
 on the unit circle with unit speed. The small parameter is ε = OG/(2 R_O); GS = 2εβ R_O.
@@ -72,15 +72,20 @@ V_SQUARED = 3 * DELTA.cos**2 * (U + 1) * (U + 3) + U**2
 
 LATEX_NAMES = {DTHETA_C: r"\theta'_c", E_S1: r"e_{s1}", EPS: r"\varepsilon"} | {
     symbol: rf"\{f}{{{sp.latex(angle.angle)}}}"
-    for angle in ANGLES for f, symbol in (("cos", angle.cos), ("sin", angle.sin))}
+    for angle in ANGLES
+    for f, symbol in (("cos", angle.cos), ("sin", angle.sin))
+}
 """Symbol names for ``sympy.latex(..., symbol_names=LATEX_NAMES)``: cos_delta shows as cos δ, …"""
 
 
 _SQUARES = {angle.sin: 1 - angle.cos**2 for angle in ANGLES} | {V: V_SQUARED}
 """The identities used to lower powers: sin² = 1 − cos² for each angle, and v² = V_SQUARED."""
 
-_TRIG = {symbol: f(angle.angle) for angle in ANGLES
-         for f, symbol in ((sp.cos, angle.cos), (sp.sin, angle.sin))}
+_TRIG = {
+    symbol: f(angle.angle)
+    for angle in ANGLES
+    for f, symbol in ((sp.cos, angle.cos), (sp.sin, angle.sin))
+}
 
 
 def reduce(expr: sp.Expr) -> sp.Expr:
@@ -90,8 +95,11 @@ def reduce(expr: sp.Expr) -> sp.Expr:
         k = int(p.exp)
         return p.base ** (k % 2) * _SQUARES[p.base] ** (k // 2)
 
-    return sp.expand(sp.expand(expr).replace(
-        lambda x: x.is_Pow and x.base in _SQUARES and x.exp.is_Integer and x.exp >= 2, lowered))
+    return sp.expand(
+        sp.expand(expr).replace(
+            lambda x: x.is_Pow and x.base in _SQUARES and x.exp.is_Integer and x.exp >= 2, lowered
+        )
+    )
 
 
 @dataclass(frozen=True)
@@ -118,8 +126,9 @@ class OrbitExpansion:
         return (self.a * (1 + self.e) - 1).map(reduce)
 
 
-def orbit_from_state(r: tuple[Series, Series], v: tuple[Series, Series],
-                     e1: sp.Expr) -> tuple[OrbitExpansion, tuple[sp.Expr, sp.Expr]]:
+def orbit_from_state(
+    r: tuple[Series, Series], v: tuple[Series, Series], e1: sp.Expr
+) -> tuple[OrbitExpansion, tuple[sp.Expr, sp.Expr]]:
     """Expand the Keplerian a and e (μ = 1) of a state that is a circular-orbit state plus O(ε).
 
     1/a = 2/|r| − |v|² (vis-viva); e = |(|v|² − 1/|r|) r − (r·v) v|. The eccentricity vector is O(ε):
@@ -158,7 +167,7 @@ SECOND_CUT_ORDER = 2
 
 @cache
 def pendulum_release() -> OrbitExpansion:
-    """Orbit of a point released from the swinging tether at distance ℓ = 2εR_O from O (SPEC §3).
+    """Orbit of a point released from the swinging tether at distance ℓ = 2εR_O from O (docs/model.md §3).
 
     At the cut, in O's orbital frame (radial, along-track), r = (1 + 2ε cos δ, 2ε sin δ) and
     v = (−2(1+u) ε sin δ, 1 + 2(1+u) ε cos δ). With ℓ = OG this is the orbit of G after the first cut;
@@ -167,8 +176,10 @@ def pendulum_release() -> OrbitExpansion:
     order = FIRST_CUT_ORDER
     c, s, w = DELTA.cos, DELTA.sin, 1 + U
     r = (Series.polynomial(1 + 2 * EPS * c, EPS, order), Series.polynomial(2 * EPS * s, EPS, order))
-    v = (Series.polynomial(-2 * w * EPS * s, EPS, order),
-         Series.polynomial(1 + 2 * w * EPS * c, EPS, order))
+    v = (
+        Series.polynomial(-2 * w * EPS * s, EPS, order),
+        Series.polynomial(1 + 2 * w * EPS * c, EPS, order),
+    )
     expansion, (A, B) = orbit_from_state(r, v, 2 * V)
     if reduce(A**2 + B**2 - 4 * V**2) != 0:
         raise ArithmeticError("the leading eccentricity of G's orbit is not 2v")
@@ -194,7 +205,7 @@ def _second_cut() -> tuple[OrbitExpansion, sp.Expr]:
 
 
 def second_cut() -> OrbitExpansion:
-    """Orbit of the satellite released at S at the second cut (SPEC §5), in terms of E_S1.
+    """Orbit of the satellite released at S at the second cut (docs/model.md §5), in terms of E_S1.
 
     G's orbit is itself the ε-series :func:`pendulum_release` (ℓ = OG). With its semi-latus rectum
     p = a(1 − e²) and κ = 1 + e cos ν_c, G is at R = p/κ, moves with √(μ/p) (e sin ν_c, κ) and its
@@ -216,8 +227,16 @@ def explicit(expr: sp.Expr) -> sp.Expr:
     return expr.xreplace({E_S1: e_s1()}).xreplace({V: sp.sqrt(V_SQUARED)}).xreplace(_TRIG)
 
 
-IDEAL = {U: sp.sqrt(3), DELTA.cos: 1, DELTA.sin: 0, THETA_C.cos: 1, THETA_C.sin: 0,
-         DTHETA_C: sp.sqrt(3), NU_C.cos: -1, NU_C.sin: 0}
+IDEAL = {
+    U: sp.sqrt(3),
+    DELTA.cos: 1,
+    DELTA.sin: 0,
+    THETA_C.cos: 1,
+    THETA_C.sin: 0,
+    DTHETA_C: sp.sqrt(3),
+    NU_C.cos: -1,
+    NU_C.sin: 0,
+}
 """The ideal cuts: θ_M = 90°, δ = 0 (u = √3); second cut at apogee (ν_c = π), θ_c = 0, θ'_c = √3."""
 
 

@@ -1,4 +1,4 @@
-"""Transverse modes of a light tether with a free end: perturbation solution in P_n, Q_n (SPEC §9).
+"""Transverse modes of a light tether with a free end: perturbation solution in P_n, Q_n (docs/model.md §9).
 
 The problem
 -----------
@@ -86,6 +86,7 @@ def degree(mode: int) -> int:
 
 # --- Legendre functions of integer degree ------------------------------------------------------------
 
+
 def legendre_p(n: int, x: sp.Expr = X) -> sp.Expr:
     """Legendre polynomial P_n(x)."""
     return sp.expand(sp.legendre(n, x))
@@ -116,6 +117,7 @@ def legendre_w(n: int, x: sp.Expr = X) -> sp.Expr:
 
 # --- functions u_0 + u_1 ℓ + u_2 Li_2 with polynomial coefficients ---------------------------------
 
+
 @dataclass(frozen=True)
 class LogPolynomial:
     """A function u_0(x) + u_1(x) ℓ(x) + u_2(x) Li_2((1+x)/2) with polynomials u_j in X.
@@ -141,13 +143,16 @@ class LogPolynomial:
 
         L[u ℓ] = ℓ L u − 2(1 + x) u' − u,    L[u Li_2] = Li_2 L u + ℓ (u − 2(1 − x) u') + u.
         """
+
         def op(u: sp.Expr) -> sp.Expr:
             return sp.diff((1 - X**2) * sp.diff(u, X), X) + n * (n + 1) * u
 
         u0, u1, u2 = self.parts
-        return LogPolynomial(op(u0) - 2 * (1 + X) * sp.diff(u1, X) - u1 + u2,
-                             op(u1) + u2 - 2 * (1 - X) * sp.diff(u2, X),
-                             op(u2))
+        return LogPolynomial(
+            op(u0) - 2 * (1 + X) * sp.diff(u1, X) - u1 + u2,
+            op(u1) + u2 - 2 * (1 - X) * sp.diff(u2, X),
+            op(u2),
+        )
 
     def __add__(self, other: LogPolynomial) -> LogPolynomial:
         return LogPolynomial(*(a + b for a, b in zip(self.parts, other.parts)))
@@ -193,7 +198,9 @@ class LogPolynomial:
             return a ** (m + 1) / (m + 1)
 
         def logarithmic(m: int) -> sp.Expr:
-            return (-(a ** (m + 1) - 1) * sp.log(2) - sum(a**j / j for j in range(1, m + 2))) / (m + 1)
+            return (-(a ** (m + 1) - 1) * sp.log(2) - sum(a**j / j for j in range(1, m + 2))) / (
+                m + 1
+            )
 
         def dilogarithmic(m: int) -> sp.Expr:
             return (a ** (m + 1) * (sp.pi**2 / 12 - sp.log(2) ** 2 / 2) + logarithmic(m)) / (m + 1)
@@ -220,8 +227,9 @@ def degree_derivatives(n: int) -> tuple[LogPolynomial, LogPolynomial, LogPolynom
         if j >= 2:
             target = target + (-j * (j - 1)) * found[j - 2]
         unknowns = sp.symbols(f"c0:{3 * (n + 1)}")
-        trial = LogPolynomial(*(sum(unknowns[(n + 1) * p + m] * X**m for m in range(n + 1))
-                                for p in range(3)))
+        trial = LogPolynomial(
+            *(sum(unknowns[(n + 1) * p + m] * X**m for m in range(n + 1)) for p in range(3))
+        )
         equations = [trial.at_free_end()]
         for got, want in zip(trial.legendre(n).parts, target.parts):
             equations += sp.Poly(got - want, X).all_coeffs()
@@ -265,25 +273,34 @@ def legendre_form(f: LogPolynomial) -> sp.Expr:
     def in_p(coeffs: dict[int, sp.Expr]) -> sp.Expr:
         return sum((c * LEGENDRE_P(m, X) for m, c in coeffs.items()), sp.S.Zero)
 
-    return (in_p(legendre_coefficients(polynomial)) + in_p(u1) * log_weight
-            - sum((b * LEGENDRE_Q(m, X) for m, b in u1.items()), sp.S.Zero)
-            + in_p(legendre_coefficients(f.u2)) * DILOG)
+    return (
+        in_p(legendre_coefficients(polynomial))
+        + in_p(u1) * log_weight
+        - sum((b * LEGENDRE_Q(m, X) for m, b in u1.items()), sp.S.Zero)
+        + in_p(legendre_coefficients(f.u2)) * DILOG
+    )
 
 
 def explicit_legendre(expr: sp.Expr) -> sp.Expr:
     """Replace the placeholders P(m, x), Q(m, x) of :func:`legendre_form` by the functions."""
     return expr.replace(LEGENDRE_P, lambda m, x: legendre_p(int(m), x)).replace(
-        LEGENDRE_Q, lambda m, x: legendre_q(int(m), x))
+        LEGENDRE_Q, lambda m, x: legendre_q(int(m), x)
+    )
 
 
 def in_gs_over_l(coeffs: tuple[sp.Expr, ...]) -> tuple[sp.Expr, ...]:
     """Re-expand Σ c_k h^k in s = GS/L: h^j = (s/(1 − s))^j = Σ_{k≥j} C(k−1, j−1) s^k."""
-    return tuple(sp.expand(coeffs[0] * (k == 0) + sum(sp.binomial(k - 1, j - 1) * coeffs[j]
-                                                      for j in range(1, k + 1)))
-                 for k in range(len(coeffs)))
+    return tuple(
+        sp.expand(
+            coeffs[0] * (k == 0)
+            + sum(sp.binomial(k - 1, j - 1) * coeffs[j] for j in range(1, k + 1))
+        )
+        for k in range(len(coeffs))
+    )
 
 
 # --- the perturbation solution -------------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class PerturbationSolution:
@@ -326,7 +343,9 @@ class PerturbationSolution:
         return tuple(_combination(b, derivatives).as_expr() for b in self.components_in_s())
 
 
-def _combination(coeffs: tuple[sp.Expr, ...], functions: tuple[LogPolynomial, ...]) -> LogPolynomial:
+def _combination(
+    coeffs: tuple[sp.Expr, ...], functions: tuple[LogPolynomial, ...]
+) -> LogPolynomial:
     total = LogPolynomial(sp.S.Zero)
     for c, f in zip(coeffs, functions):
         total = total + c * f
@@ -355,29 +374,37 @@ def perturbation_solution(mode: int) -> PerturbationSolution:
     for k in range(1, COMPATIBILITY_ORDER + 1):
         unknown = sp.Symbol(f"lambda_{k}")
         lambdas = lam + [unknown]
-        forcing = [sp.S.Zero] * k                                  # f_k over D_0 … D_{k−1}
+        forcing = [sp.S.Zero] * k  # f_k over D_0 … D_{k−1}
         for j in range(1, k + 1):
             for i, c in enumerate(components[k - j]):
                 forcing[i] += -2 * lambdas[j] * c
         value_at_s = q_at_s * sum(f * m for f, m in zip(forcing, moments))
-        tau = [[sum(c * taylor[j][l] for j, c in enumerate(components[i]))
-                for l in range(COMPATIBILITY_ORDER + 1)] for i in range(k)] + [[value_at_s]]
-        boundary = sp.expand(sum(l * tau[k - l][l] for l in range(1, k + 1))
-                             - sum(lambdas[j] * tau[i][k - j - i]
-                                   for j in range(k + 1) for i in range(k + 1 - j)))
+        tau = [
+            [
+                sum(c * taylor[j][p] for j, c in enumerate(components[i]))
+                for p in range(COMPATIBILITY_ORDER + 1)
+            ]
+            for i in range(k)
+        ] + [[value_at_s]]
+        boundary = sp.expand(
+            sum(p * tau[k - p][p] for p in range(1, k + 1))
+            - sum(lambdas[j] * tau[i][k - j - i] for j in range(k + 1) for i in range(k + 1 - j))
+        )
         conditions.append(sp.Eq(boundary, 0))
         lam.append(sp.expand(-boundary.subs(unknown, 0) / sp.diff(boundary, unknown)))
         if k <= SOLUTION_ORDER:
             forcing = [sp.expand(f.subs(unknown, lam[k])) for f in forcing]
-            coeffs = [sp.S.Zero] * (k + 2)                         # Ψ_k over D_0 … D_k, Ψ_k(−1) = 0
+            coeffs = [sp.S.Zero] * (k + 2)  # Ψ_k over D_0 … D_k, Ψ_k(−1) = 0
             for i in reversed(range(k)):
-                coeffs[i + 1] = sp.expand(-(forcing[i] + (i + 2) * (i + 1) * coeffs[i + 2])
-                                          / ((i + 1) * (2 * n + 1)))
-            components.append(tuple(coeffs[:k + 1]))
+                coeffs[i + 1] = sp.expand(
+                    -(forcing[i] + (i + 2) * (i + 1) * coeffs[i + 2]) / ((i + 1) * (2 * n + 1))
+                )
+            components.append(tuple(coeffs[: k + 1]))
     return PerturbationSolution(mode, tuple(lam), tuple(components), tuple(conditions))
 
 
 # --- the eigenvalue series to higher order, from the exact characteristic equation ----------------
+
 
 def _polygamma_gap(m: int, k: int) -> sp.Expr:
     """ψ^{(m)}(k + 1) − ψ^{(m)}(k + 3/2), exactly (ψ the digamma function).
@@ -453,14 +480,21 @@ def exact_series(mode: int, order: int = EIGENVALUE_ORDER) -> ExactSeries:
             value = rs_mul(value, shift, h, prec) + series.coeff_wrt(d, j)
         return value
 
-    g = sum((element(_polygamma_gap(j - 1, k) / (2**j * sp.factorial(j))) * d**j
-             for j in range(1, order + 1)), ring_(0))
-    gamma_ratio = sp.gamma(k + 1) / sp.gamma(k + sp.Rational(3, 2))    # exp(g(0)), rational/√π
-    ratio = rs_mul(in_delta(lambda z: sp.tan(sp.pi * z / 2) / sp.pi),
-                   rs_exp(2 * g, d, order + 1), d, order + 1) * element(-sp.pi * gamma_ratio**2 / 2)
+    g = sum(
+        (
+            element(_polygamma_gap(j - 1, k) / (2**j * sp.factorial(j))) * d**j
+            for j in range(1, order + 1)
+        ),
+        ring_(0),
+    )
+    gamma_ratio = sp.gamma(k + 1) / sp.gamma(k + sp.Rational(3, 2))  # exp(g(0)), rational/√π
+    ratio = rs_mul(
+        in_delta(lambda z: sp.tan(sp.pi * z / 2) / sp.pi), rs_exp(2 * g, d, order + 1), d, order + 1
+    ) * element(-sp.pi * gamma_ratio**2 / 2)
     slope = QQ(1) / QQ(ratio.coeff_wrt(d, 1).LC)
-    linear = rs_mul(in_delta(lambda z: sp.cos(sp.pi * z / 2)), rs_exp(-g, d, order + 1), d,
-                    order + 1) * element(-2 * (-1) ** k / (sp.sqrt(sp.pi) * gamma_ratio))   # a_1
+    linear = rs_mul(
+        in_delta(lambda z: sp.cos(sp.pi * z / 2)), rs_exp(-g, d, order + 1), d, order + 1
+    ) * element(-2 * (-1) ** k / (sp.sqrt(sp.pi) * gamma_ratio))  # a_1
 
     def taylor_sums(lam: PolyElement, prec: int) -> tuple[PolyElement, ...]:
         """Σ_even (a_m/a_0) h^m, Σ_odd (a_m/a_1) h^m and the boundary sums E, O, to h^(prec−1)."""
@@ -489,13 +523,21 @@ def exact_series(mode: int, order: int = EIGENVALUE_ORDER) -> ExactSeries:
     prec = order + 1
     lam = eigenvalue(shift, prec)
     even_sum, odd_sum, *_ = taylor_sums(lam, prec)
-    end = rs_mul(evaluate(linear, shift, prec),
-                 odd_sum - rs_mul(evaluate(ratio, shift, prec), even_sum, h, prec), h, prec)
+    end = rs_mul(
+        evaluate(linear, shift, prec),
+        odd_sum - rs_mul(evaluate(ratio, shift, prec), even_sum, h, prec),
+        h,
+        prec,
+    )
     names = {symbol: c for c, symbol in constants.items()}
 
     def coefficients(series: PolyElement) -> tuple[sp.Expr, ...]:
-        return in_gs_over_l(tuple(sp.expand(series.coeff_wrt(h, j).as_expr().xreplace(names))
-                                  for j in range(order + 1)))
+        return in_gs_over_l(
+            tuple(
+                sp.expand(series.coeff_wrt(h, j).as_expr().xreplace(names))
+                for j in range(order + 1)
+            )
+        )
 
     return ExactSeries(coefficients(lam), coefficients(end))
 

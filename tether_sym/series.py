@@ -55,7 +55,7 @@ class Series:
         """Keep the terms up to ε^order."""
         if order > self.order:
             raise ValueError(f"cannot truncate a series known to order {self.order} at {order}")
-        return Series(self.coeffs[:order + 1])
+        return Series(self.coeffs[: order + 1])
 
     def map(self, f: Callable[[sp.Expr], sp.Expr]) -> Series:
         """Apply ``f`` to every coefficient (e.g. an identity-based reduction)."""
@@ -91,8 +91,12 @@ class Series:
         if not isinstance(other, Series):
             return Series(tuple(sp.sympify(other) * c for c in self.coeffs))
         n = min(self.order, other.order) + 1
-        return Series(tuple(sp.Add(*(self.coeffs[j] * other.coeffs[k - j] for j in range(k + 1)))
-                            for k in range(n)))
+        return Series(
+            tuple(
+                sp.Add(*(self.coeffs[j] * other.coeffs[k - j] for j in range(k + 1)))
+                for k in range(n)
+            )
+        )
 
     __rmul__ = __mul__
 
@@ -118,11 +122,13 @@ def compose(f: Sequence[Scalar], g: Series) -> Series:
     g : the inner series; g_0 must vanish so that g^k = O(ε^k).
     """
     if g.coeffs[0] != 0:
-        raise ValueError(f"the inner series must vanish at ε = 0, its constant term is {g.coeffs[0]}")
+        raise ValueError(
+            f"the inner series must vanish at ε = 0, its constant term is {g.coeffs[0]}"
+        )
     if len(f) <= g.order:
         raise ValueError(f"{len(f)} coefficients of f cannot give f∘g to order {g.order}")
     result = Series.constant(f[g.order], g.order)
-    for fk in reversed(f[:g.order]):
+    for fk in reversed(f[: g.order]):
         result = result * g + fk
     return result
 

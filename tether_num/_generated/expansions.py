@@ -1,4 +1,4 @@
-"""ε-expansions of the orbits after the cuts (SPEC §3, §5), nondimensional (R_O = 1).
+"""ε-expansions of the orbits after the cuts (docs/model.md §3, §5), nondimensional (R_O = 1).
 
 PENDULUM_RELEASE[k] and SECOND_CUT[k] map a truncation order k to its function.
 

@@ -1,4 +1,4 @@
-"""Perturbation solution of the transverse modes of a free-end tether (m = 0, SPEC §9).
+"""Perturbation solution of the transverse modes of a free-end tether (m = 0, docs/model.md §9).
 
 Series in s = GS/L from tether_sym.modes: eigenvalues and the value Ψ(σ_S) of the
 eigenfunction normalised Ψ(σ_B) = 1 (exact coefficients in rationals, ln 2, π and odd ζ

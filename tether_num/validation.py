@@ -1,0 +1,123 @@
+"""Checks of the arguments of the public functions, one place for all of them.
+
+Each check returns the value in its canonical Python type (``int``, ``float``, ``bool``) or raises a
+:class:`~tether_num.errors.ParameterError` that names the argument, repeats the bad value and says
+what is allowed. numpy scalars are accepted like Python numbers; booleans are never numbers here.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from .errors import ParameterError
+
+
+def _short(x: float) -> str:
+    """A bound as written by hand: 1e-6, not 1e-06."""
+    return f"{x:g}".replace("e-0", "e-").replace("e+0", "e+")
+
+
+def _range_text(low: float | None, high: float | None, kind: str, closed: bool = True) -> str:
+    if low is not None and high is not None:
+        brackets = "[]" if closed else "()"
+        return f"{kind} in {brackets[0]}{_short(low)}, {_short(high)}{brackets[1]}"
+    if low is not None:
+        return f"{kind} {'>=' if closed else '>'} {_short(low)}"
+    if high is not None:
+        return f"{kind} {'<=' if closed else '<'} {_short(high)}"
+    return kind
+
+
+def check_integer(
+    name: str, value: Any, low: int | None = None, high: int | None = None, *, what: str = ""
+) -> int:
+    """``value`` as an ``int`` if it is an integer (not a bool) in [low, high].
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : object
+        The value to check.
+    low, high : int, optional
+        Inclusive bounds; None for no bound.
+    what : str, optional
+        What the bounds belong to, for the message ("... out of range for the eigenvalues").
+
+    Returns
+    -------
+    int
+    """
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, (int, np.integer))
+        or (low is not None and value < low)
+        or (high is not None and value > high)
+    ):
+        allowed = _range_text(low, high, "integers")
+        context = f" for the {what}" if what else ""
+        raise ParameterError(f"{name} = {value!r} is out of range{context}: allowed {allowed}")
+    return int(value)
+
+
+def check_number(
+    name: str,
+    value: Any,
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    closed: bool = True,
+) -> float:
+    """``value`` as a finite ``float`` (not a bool or a string) in [low, high] (or (low, high)).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : object
+        The value to check.
+    low, high : float, optional
+        Bounds; None for no bound.
+    closed : bool
+        Whether the bounds belong to the allowed range.
+
+    Returns
+    -------
+    float
+    """
+    number = None
+    if not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating)):
+        try:
+            number = float(value)
+        except OverflowError:
+            number = None
+    inside = (
+        number is not None
+        and math.isfinite(number)
+        and (low is None or (number >= low if closed else number > low))
+        and (high is None or (number <= high if closed else number < high))
+    )
+    if not inside:
+        allowed = _range_text(low, high, "finite numbers", closed)
+        raise ParameterError(f"{name} = {value!r} is out of range: allowed {allowed}")
+    return float(number)
+
+
+def check_choice(name: str, value: Any, allowed: Sequence[Any]) -> Any:
+    """``value`` if it is one of ``allowed`` (compared by equality, booleans excluded)."""
+    if isinstance(value, bool) or value not in allowed:
+        raise ParameterError(
+            f"{name} = {value!r} is unknown: allowed {', '.join(map(str, allowed))}"
+        )
+    return value
+
+
+def check_flag(name: str, value: Any) -> bool:
+    """``value`` if it is a bool (numpy's included)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ParameterError(f"{name} = {value!r} is not a boolean: allowed True or False")
+    return bool(value)
