@@ -121,3 +121,34 @@ def test_cli_derive_check(capsys, monkeypatch):
     assert main(["derive", "--check"]) == 2
     err = capsys.readouterr().err
     assert "+++ new" in err and "stale" in err
+
+
+def test_header_records_the_sympy_version():
+    assert set(codegen.recorded_sympy_versions().values()) == {sp.__version__}
+
+
+def _with_recorded_version(tmp_path, version):
+    """Copies of the generated modules that claim to come from another sympy ``version``."""
+    for name in codegen.MODULES:
+        text = (codegen.GENERATED_DIR / name).read_text()
+        tag = codegen.SYMPY_VERSION_TAG
+        (tmp_path / name).write_text(text.replace(tag + sp.__version__, tag + version))
+
+
+def test_another_sympy_version_alone_is_not_stale(tmp_path):
+    _with_recorded_version(tmp_path, "0.0.1")
+    assert codegen.recorded_sympy_versions(tmp_path)["expansions.py"] == "0.0.1"
+    assert codegen.check(tmp_path) == ""
+
+
+@pytest.mark.parametrize("version", ["0.0.1", sp.__version__])
+def test_stale_message_names_a_differing_sympy_version(tmp_path, monkeypatch, version):
+    from tether_num import cli
+
+    _with_recorded_version(tmp_path, version)
+    monkeypatch.setattr(codegen, "GENERATED_DIR", tmp_path)
+    message = cli._stale_message(codegen)
+    if version == sp.__version__:
+        assert message.endswith("is stale (diff above): run `tether derive`")
+    else:
+        assert f"sympy {version} and sympy {sp.__version__} is installed" in message

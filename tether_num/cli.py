@@ -334,6 +334,23 @@ def _configure_derive(p: argparse.ArgumentParser) -> None:
     add_json_option(p)
 
 
+def _stale_message(codegen) -> str:
+    """Why ``derive --check`` failed: a changed derivation, or possibly only another sympy."""
+    import sympy
+
+    versions = codegen.recorded_sympy_versions(codegen.GENERATED_DIR).values()
+    recorded = {v for v in versions if v != sympy.__version__}
+    where = f"the generated code in {codegen.GENERATED_DIR}"
+    if recorded:
+        return (
+            f"{where} differs from a fresh derivation (diff above), but it was generated with "
+            f"sympy {', '.join(sorted(map(str, recorded)))} and sympy {sympy.__version__} is "
+            "installed: the difference may come from sympy alone; check with the recorded "
+            "version, or run `tether derive` to regenerate with this one"
+        )
+    return f"{where} is stale (diff above): run `tether derive`"
+
+
 def _run_derive(args: argparse.Namespace) -> tuple[dict, str]:
     import time
 
@@ -344,10 +361,7 @@ def _run_derive(args: argparse.Namespace) -> tuple[dict, str]:
         diff = codegen.check()
         if diff:
             sys.stderr.write(diff)
-            raise TetherError(
-                f"the generated code in {codegen.GENERATED_DIR} is stale (diff above): "
-                "run `tether derive`"
-            )
+            raise TetherError(_stale_message(codegen))
         files, summary = [], f"generated code in {codegen.GENERATED_DIR} is current"
     else:
         files = [str(path) for path in codegen.write()]
