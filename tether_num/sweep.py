@@ -56,7 +56,7 @@ def parallel_map(
                 bar.update()
             return results
         futures = {executor.submit(func, item): k for k, item in enumerate(items)}
-        results = [None] * len(items)
+        results: list = [None] * len(items)
         try:
             for future in as_completed(futures):
                 results[futures[future]] = future.result()

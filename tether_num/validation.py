@@ -101,10 +101,10 @@ def check_number(
         and (low is None or (number >= low if closed else number > low))
         and (high is None or (number <= high if closed else number < high))
     )
-    if not inside:
+    if number is None or not inside:
         allowed = _range_text(low, high, "finite numbers", closed)
         raise ParameterError(f"{name} = {value!r} is out of range: allowed {allowed}")
-    return float(number)
+    return number
 
 
 def check_choice(name: str, value: Any, allowed: Sequence[Any]) -> Any:

@@ -22,9 +22,16 @@ from sympy.printing.numpy import NumPyPrinter
 from . import injection as inj
 from . import modes as md
 
-GENERATED_DIR = (
-    Path(importlib.util.find_spec("tether_num").submodule_search_locations[0]) / "_generated"
-)
+
+def _package_dir(name: str) -> Path:
+    """Folder of the package ``name``, found without importing it."""
+    spec = importlib.util.find_spec(name)
+    if spec is None or not spec.submodule_search_locations:
+        raise ImportError(f"package {name} is not installed")
+    return Path(list(spec.submodule_search_locations)[0])
+
+
+GENERATED_DIR = _package_dir("tether_num") / "_generated"
 """Where the generated modules live (tether_num/_generated), found without importing tether_num."""
 
 INDENT = " " * 4
@@ -154,7 +161,8 @@ def _expansions_module() -> str:
         Argument(inj.DTHETA_C, "dtheta_c", "Libration rate θ'_c = dθ/dν at the second cut."),
     )
     release, second = inj.pendulum_release(), inj.second_cut()
-    functions, tables = [], {"PENDULUM_RELEASE": {}, "SECOND_CUT": {}}
+    functions: list[Function] = []
+    tables: dict[str, dict[int, str]] = {"PENDULUM_RELEASE": {}, "SECOND_CUT": {}}
     for k in range(1, inj.FIRST_CUT_ORDER + 1):
         functions.append(
             Function(
@@ -202,7 +210,8 @@ def _perturbation_module() -> str:
     )
     x = Argument(md.X, "x", "x = σ/σ_eq = σ/(1 − s): −1 at the free end B, s/(1 − s) at S.")
     modes = range(1, md.N_MODES + 1)
-    functions, tables = [], {"EIGENVALUES": {}, "END_VALUES": {}, "EIGENFUNCTIONS": {}}
+    functions: list[Function] = []
+    tables: dict[str, dict[int, str]] = {"EIGENVALUES": {}, "END_VALUES": {}, "EIGENFUNCTIONS": {}}
     series = [md.exact_series(i) for i in modes]
     for table, field, name, summary, doc in (
         ("EIGENVALUES", "eigenvalue", "lambda", "λ_1…λ_{n}", "λ_{i}, eigenvalue of mode {i}."),
@@ -235,7 +244,7 @@ def _perturbation_module() -> str:
             tables[table][k] = functions[-1].name
     solutions = [md.perturbation_solution(i) for i in modes]
     for k in range(md.SOLUTION_ORDER + 1):
-        outputs = []
+        psi_outputs: list[Output] = []
         for i, solution in zip(modes, solutions):
             derivatives = md.degree_derivatives(solution.degree)
             psi = sum(
@@ -244,7 +253,7 @@ def _perturbation_module() -> str:
                 for b, d in zip(row, derivatives)
                 if b != 0
             )
-            outputs.append(
+            psi_outputs.append(
                 Output(
                     psi.replace(sp.polylog, lambda order, z: _Dilogarithm(z)),
                     f"psi_{i}",
@@ -256,7 +265,7 @@ def _perturbation_module() -> str:
                 f"eigenfunctions_order{k}",
                 f"Ψ_1…Ψ_{md.N_MODES} of a free-end tether to O(s^{k}) (error O(s^{k + 1})).",
                 (x, gs_over_l),
-                tuple(outputs),
+                tuple(psi_outputs),
             )
         )
         tables["EIGENFUNCTIONS"][k] = functions[-1].name
@@ -315,7 +324,7 @@ def check(directory: Path = GENERATED_DIR) -> str:
     The recorded sympy version is not compared: a module derived identically by another sympy
     release is current.
     """
-    diffs = []
+    diffs: list[str] = []
     for name, text in generate().items():
         path = Path(directory) / name
         old = path.read_text(encoding="utf-8") if path.exists() else ""

@@ -240,7 +240,8 @@ def degree_derivatives(n: int) -> tuple[LogPolynomial, LogPolynomial, LogPolynom
         if any(v.free_symbols for v in values):
             raise ArithmeticError(f"D_{j} of degree n = {n} is not determined by the ansatz")
         found.append(LogPolynomial(*(u.xreplace(dict(zip(unknowns, values))) for u in trial.parts)))
-    return tuple(found)
+    d0, d1, d2 = found
+    return d0, d1, d2
 
 
 def legendre_coefficients(poly: sp.Expr) -> dict[int, sp.Expr]:
