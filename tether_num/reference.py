@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from functools import partial
 from importlib import resources
 
 import numpy as np
@@ -337,12 +338,12 @@ def effective_end_mass(
             f"λ_{TABLE1_MODES[j]} at m = {MAX_EFFECTIVE_MASS_KG:g} kg"
         )
     masses = np.zeros(row.size)
-    for j in np.flatnonzero(row > low):
+    for k in np.flatnonzero(row > low):
 
-        def gap(m: float, j: int = int(j)) -> float:
+        def gap(m: float, j: int = int(k)) -> float:
             return _model_row(system, m, method)[j] - row[j]
 
-        masses[j] = brentq(gap, 0.0, MAX_EFFECTIVE_MASS_KG, xtol=1e-10, rtol=1e-14)
+        masses[k] = brentq(gap, 0.0, MAX_EFFECTIVE_MASS_KG, xtol=1e-10, rtol=1e-14)
     return EffectiveEndMass(
         _readonly(row), _readonly(masses), np.asarray(row <= low), TABLE1_MODES, method
     )
@@ -557,6 +558,13 @@ class Hypothesis:
         }
 
 
+def _apply_law(
+    law: Callable[[Sequence[float], float], _Problem], params: Sequence[float], m: float
+) -> _Problem:
+    """The problem of end mass ``m`` under a fitted ``law`` with parameters ``params``."""
+    return law(params, m)
+
+
 def _fit(
     build: Callable[[Sequence[float], float], _Problem],
     start: Sequence[float],
@@ -692,15 +700,17 @@ def table1_hypotheses(
     ]
     fit_rows = [i for i, m in enumerate(table.masses_kg) if m > 0 and m not in excluded]
     fit_masses = [table.masses_kg[i] for i in fit_rows]
-    hypotheses = [(name, text, build, {}, ()) for name, text, build in fixed]
-    for name, text, build, start, labels in fitted:
-        params = _fit(build, start, fit_masses, table.lambdas[fit_rows])
+    hypotheses: list[tuple[str, str, Callable[[float], _Problem], dict, tuple[float, ...]]] = [
+        (name, text, build, {}, ()) for name, text, build in fixed
+    ]
+    for name, text, law, start, labels in fitted:
+        fit = _fit(law, start, fit_masses, table.lambdas[fit_rows])
         hypotheses.append(
             (
                 name,
                 text,
-                lambda m, b=build, q=params: b(q, m),
-                dict(zip(labels, map(float, params))),
+                partial(_apply_law, law, tuple(fit)),
+                dict(zip(labels, map(float, fit))),
                 excluded,
             )
         )
