@@ -14,7 +14,9 @@ from hypothesis import strategies as st
 import tether_num.modes as modes
 from tether_num import SEDSAT, IntegrationError, ParameterError, TetherSystem
 from tether_num.modes import (
+    APPROXIMATIONS,
     METHODS,
+    SOLVERS,
     convergence_factor,
     eigenfunctions,
     eigenvalues,
@@ -22,6 +24,7 @@ from tether_num.modes import (
     legendre_eigenvalues,
     spectral_eigenvalues,
 )
+from tether_num.modes.problem import ModeProblem
 
 END_MASSES_KG = (0.0, 1e-3, 3.0, 15.0, 40.0)
 N_MODES = 6
@@ -247,6 +250,37 @@ def test_bad_mode_count(n_modes):
         eigenvalues(SEDSAT, n_modes)
 
 
+@pytest.mark.parametrize("method", list(SOLVERS))
+def test_the_registry_drives_both_entry_points(method):
+    """eigenvalues() and eigenfunctions() both answer with the registered solver's results."""
+    solver = SOLVERS[method]
+    option = {
+        "degree": None,
+        "rtol": modes.SHOOTING_RTOL,
+        "digits": modes.LEGENDRE_DIGITS,
+        "order": modes.PERTURBATION_ORDER,
+    }[solver.option]
+    values = eigenvalues(SEDSAT, 3, method)
+    shapes = eigenfunctions(SEDSAT, 3, method, n_points=5)
+    assert values.method == shapes.modes.method == solver.name == method
+    assert values.lambdas == shapes.modes.lambdas
+    assert values.lambdas == tuple(float(v) for v in solver.eigenvalues(SEDSAT, 3, option))
+    assert np.array_equal(shapes.psi, solver.modes(SEDSAT, 3, shapes.sigma, option)[1])
+
+
+def test_methods_and_approximations_partition_the_registry():
+    assert METHODS + APPROXIMATIONS == tuple(SOLVERS)
+    assert all(SOLVERS[name].exact for name in METHODS)
+    assert not any(SOLVERS[name].exact for name in APPROXIMATIONS)
+
+
+@pytest.mark.parametrize("entry", [eigenvalues, eigenfunctions])
+def test_unknown_method_lists_the_registry(entry):
+    with pytest.raises(ParameterError) as error:
+        entry(SEDSAT, 3, "rayleigh")
+    assert str(error.value).endswith("allowed " + ", ".join(SOLVERS))
+
+
 def test_unknown_method():
     with pytest.raises(ParameterError, match=r"method = 'rayleigh' .* spectral, shooting"):
         eigenvalues(SEDSAT, 3, "rayleigh")
@@ -291,6 +325,6 @@ def test_eigenfunctions_off_the_tether():
 
 @pytest.mark.parametrize("method", ["shooting", "legendre"])
 def test_root_search_that_cannot_bracket(monkeypatch, method):
-    monkeypatch.setattr(modes._ModeProblem, "search_limit", lambda self, n: 3.0)
+    monkeypatch.setattr(ModeProblem, "search_limit", lambda self, n: 3.0)
     with pytest.raises(IntegrationError, match=r"cannot bracket mode \d"):
         eigenvalues(SEDSAT, 4, method)

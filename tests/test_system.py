@@ -26,6 +26,13 @@ def test_sedsat_derived_quantities():
     assert SEDSAT.omega_o_rad_s == pytest.approx(math.sqrt(398600.4418 / 6675.39**3))
 
 
+def test_mass_ratios_and_zero_tension_abscissa():
+    s = TetherSystem(sat_mass_kg=32.0, end_mass_kg=3.0, tether_mass_kg=8.0)
+    assert s.mass_ratios == (4.0, 0.375)
+    assert s.sigma_eq2 == pytest.approx(s.sigma_s**2 + 8.0 * s.sigma_s, rel=1e-15)
+    assert math.sqrt(SEDSAT.sigma_eq2) == pytest.approx(-SEDSAT.sigma_b, rel=1e-14)  # free end
+
+
 @pytest.mark.parametrize(
     "changes",
     [

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy.integrate import quad
 
 from tether_num import SEDSAT, ParameterError, TetherSystem
-from tether_num.tension import mass_ratios, sigma_eq2, tension_distribution, tether_abscissa
+from tether_num.tension import tension_distribution
 
 masses = st.floats(min_value=1e-3, max_value=1e3)
 systems = st.builds(
@@ -23,9 +23,9 @@ systems = st.builds(
 @settings(max_examples=50, deadline=None)
 @given(systems)
 def test_sigma_eq_is_the_same_from_either_end(system):
-    _, end_ratio = mass_ratios(system)
+    _, end_ratio = system.mass_ratios
     from_b = system.sigma_b**2 + 2.0 * end_ratio * abs(system.sigma_b)
-    assert math.isclose(sigma_eq2(system), from_b, rel_tol=1e-12)
+    assert math.isclose(system.sigma_eq2, from_b, rel_tol=1e-12)
 
 
 @settings(max_examples=50, deadline=None)
@@ -34,8 +34,8 @@ def test_end_tensions_carry_the_end_masses(system):
     """P(σ_S) = (M/ρL) σ_S and P(σ_B) = (m/ρL)|σ_B|: each end mass hangs on the tether.
 
     (P is accurate to rounding relative to its scale σ_eq², hence the absolute tolerance.)"""
-    sat_ratio, end_ratio = mass_ratios(system)
-    scale = sigma_eq2(system)
+    sat_ratio, end_ratio = system.mass_ratios
+    scale = system.sigma_eq2
     assert tension_distribution(system, system.sigma_s) == pytest.approx(
         sat_ratio * system.sigma_s, rel=1e-9, abs=1e-13 * scale
     )
@@ -62,7 +62,7 @@ def test_free_end_is_slack_and_tension_peaks_at_the_centre_of_mass():
     p = tension_distribution(loaded, sigma)
     assert np.all(p > 0)
     assert sigma[np.argmax(p)] == pytest.approx(0.0, abs=1e-3)
-    assert tension_distribution(loaded, 0.0) == pytest.approx(0.5 * sigma_eq2(loaded))
+    assert tension_distribution(loaded, 0.0) == pytest.approx(0.5 * loaded.sigma_eq2)
 
 
 def test_heavier_end_mass_stretches_the_tether_more():
@@ -81,8 +81,8 @@ def test_vectorised_and_scalar_results():
 
 
 def test_rounding_at_the_ends_is_tolerated():
-    assert tether_abscissa(SEDSAT, SEDSAT.sigma_s + 1e-15) == SEDSAT.sigma_s
-    assert tether_abscissa(SEDSAT, SEDSAT.sigma_b - 1e-15) == SEDSAT.sigma_b
+    assert SEDSAT.tether_abscissa(SEDSAT.sigma_s + 1e-15) == SEDSAT.sigma_s
+    assert SEDSAT.tether_abscissa(SEDSAT.sigma_b - 1e-15) == SEDSAT.sigma_b
 
 
 @pytest.mark.parametrize("sigma", [SEDSAT.sigma_s + 1e-6, -1.0, [0.0, 2.0], float("nan")])
@@ -93,6 +93,10 @@ def test_abscissa_off_the_tether_is_rejected(sigma):
 
 def test_massless_tether_is_rejected():
     system = SEDSAT.replace(tether_mass_kg=0.0)
-    for call in (sigma_eq2, mass_ratios, lambda s: tension_distribution(s, 0.0)):
+    for call in (
+        lambda s: s.sigma_eq2,
+        lambda s: s.mass_ratios,
+        lambda s: tension_distribution(s, 0.0),
+    ):
         with pytest.raises(ParameterError, match=r"tether_mass_kg = 0.0 .*> 0"):
             call(system)

@@ -20,7 +20,6 @@ from numpy.typing import ArrayLike, NDArray
 from ._generated import perturbation as generated
 from .errors import ParameterError
 from .system import TetherSystem
-from .tension import mass_ratios, tether_abscissa
 from .validation import check_integer
 
 N_MODES = len(generated.EIGENVALUES[0](0.0))
@@ -124,8 +123,8 @@ def end_value_series(
 
 def _free_end_parameter(system: TetherSystem) -> float:
     """s = GS/L of a free-end system; ParameterError for an end mass or a massless tether."""
-    mass_ratios(system)
-    if system.end_mass_kg != 0.0:
+    _, end_ratio = system.mass_ratios
+    if end_ratio != 0.0:
         raise ParameterError(
             f"end_mass_kg = {system.end_mass_kg!r} is out of range for the "
             "perturbation solution, which is derived for a free end: allowed 0 kg "
@@ -175,7 +174,7 @@ def perturbation_modes(
     """
     lambdas = perturbation_eigenvalues(system, n_modes, order)
     s = system.sigma_s
-    x = tether_abscissa(system, sigma) / (1.0 - s)
+    x = system.tether_abscissa(sigma) / (1.0 - s)
     psi = eigenfunction_series(x, s, min(order, EIGENFUNCTION_ORDERS[-1]))[:n_modes]
     at_s = end_value_series(s)[:n_modes]
     return lambdas, psi / at_s.reshape((n_modes,) + (1,) * x.ndim)

@@ -11,12 +11,18 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, replace
 
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
 from .constants import MU_KM3_S2, R_E_KM
 from .errors import ParameterError
 from .validation import check_number
 
 MAX_LENGTH_FRACTION = 0.1
 """Largest tether length as a fraction of R_O: the rigid gravity-gradient model assumes L ≪ R_O."""
+
+ABSCISSA_TOLERANCE = 1e-12
+"""Rounding slack, in units of L, allowed when checking that σ lies on the tether."""
 
 
 @dataclass(frozen=True)
@@ -126,6 +132,70 @@ class TetherSystem:
     def omega_o_rad_s(self) -> float:
         """Orbital rate ω_O = sqrt(μ/R_O³) of the deploying craft, rad/s."""
         return math.sqrt(MU_KM3_S2 / self.orbit_radius_km**3)
+
+    @property
+    def mass_ratios(self) -> tuple[float, float]:
+        """End masses in units of the tether mass, (M/ρL, m/ρL), dimensionless.
+
+        Raises
+        ------
+        ParameterError
+            If ρL = 0: the tension scale ρ n² L² and the transverse modes need a massive tether.
+        """
+        if self.tether_mass_kg <= 0:
+            raise ParameterError(
+                f"tether_mass_kg = {self.tether_mass_kg!r} is out of range: the tension "
+                "distribution and the transverse modes need a tether mass > 0 kg"
+            )
+        return self.sat_mass_kg / self.tether_mass_kg, self.end_mass_kg / self.tether_mass_kg
+
+    @property
+    def sigma_eq2(self) -> float:
+        """Square of the zero-tension abscissa, σ_eq² = σ_S² + 2 (M/ρL) σ_S, units of L².
+
+        σ_eq ≥ |σ_B|, with equality for a free end (m = 0) (docs/model.md §8).
+
+        Raises
+        ------
+        ParameterError
+            If ρL = 0 (see :attr:`mass_ratios`).
+        """
+        sat_ratio, _ = self.mass_ratios
+        return self.sigma_s**2 + 2.0 * sat_ratio * self.sigma_s
+
+    def tether_abscissa(self, sigma: ArrayLike) -> NDArray[np.float64]:
+        """Check that abscissae lie on the tether and return them as a float array.
+
+        Parameters
+        ----------
+        sigma : array_like
+            Abscissae σ from the centre of mass G toward S, units of L.
+
+        Returns
+        -------
+        ndarray
+            σ as float64, units of L, clipped to [σ_B, σ_S] where it exceeds the ends by rounding
+            only.
+
+        Raises
+        ------
+        ParameterError
+            If some σ is not finite or lies outside [σ_B, σ_S] (beyond a 1e-12 rounding slack).
+        """
+        values = np.asarray(sigma, dtype=float)
+        low, high = self.sigma_b, self.sigma_s
+        outside = (
+            ~np.isfinite(values)
+            | (values < low - ABSCISSA_TOLERANCE)
+            | (values > high + ABSCISSA_TOLERANCE)
+        )
+        if np.any(outside):
+            bad = float(values[outside].flat[0])
+            raise ParameterError(
+                f"sigma = {bad!r} is out of range: allowed [sigma_B, sigma_S] = "
+                f"[{low:.15g}, {high:.15g}]"
+            )
+        return np.clip(values, low, high)
 
     def to_dict(self) -> dict[str, float]:
         """JSON-ready parameters and derived quantities (unit-suffixed keys)."""

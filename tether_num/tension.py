@@ -24,88 +24,6 @@ from .errors import IntegrationError, ParameterError
 from .injection import DEFAULT_SPAN_DEG, Libration, first_cut, integrate_libration, libration
 from .system import TetherSystem
 
-ABSCISSA_TOLERANCE = 1e-12
-"""Rounding slack, in units of L, allowed when checking that σ lies on the tether."""
-
-
-def mass_ratios(system: TetherSystem) -> tuple[float, float]:
-    """End masses in units of the tether mass.
-
-    Parameters
-    ----------
-    system : TetherSystem
-        The tethered system; its tether mass ρL must be positive.
-
-    Returns
-    -------
-    (float, float)
-        (M/ρL, m/ρL), dimensionless.
-
-    Raises
-    ------
-    ParameterError
-        If ρL = 0: the tension scale ρ n² L² and the transverse modes need a massive tether.
-    """
-    if system.tether_mass_kg <= 0:
-        raise ParameterError(
-            f"tether_mass_kg = {system.tether_mass_kg!r} is out of range: the tension distribution "
-            "and the transverse modes need a tether mass > 0 kg"
-        )
-    return system.sat_mass_kg / system.tether_mass_kg, system.end_mass_kg / system.tether_mass_kg
-
-
-def sigma_eq2(system: TetherSystem) -> float:
-    """Square of the zero-tension abscissa, σ_eq² = σ_S² + 2 (M/ρL) σ_S (units of L²).
-
-    Parameters
-    ----------
-    system : TetherSystem
-        The tethered system (ρL > 0).
-
-    Returns
-    -------
-    float
-        σ_eq², dimensionless; σ_eq ≥ |σ_B| with equality for a free end (m = 0).
-    """
-    sat_ratio, _ = mass_ratios(system)
-    return system.sigma_s**2 + 2.0 * sat_ratio * system.sigma_s
-
-
-def tether_abscissa(system: TetherSystem, sigma: ArrayLike) -> NDArray[np.float64]:
-    """Check that abscissae lie on the tether and return them as a float array.
-
-    Parameters
-    ----------
-    system : TetherSystem
-        The tethered system.
-    sigma : array_like
-        Abscissae σ from the centre of mass G toward S, units of L.
-
-    Returns
-    -------
-    ndarray
-        σ as float64, clipped to [σ_B, σ_S] where it exceeds the ends by rounding only.
-
-    Raises
-    ------
-    ParameterError
-        If some σ is not finite or lies outside [σ_B, σ_S] (beyond a 1e-12 rounding slack).
-    """
-    values = np.asarray(sigma, dtype=float)
-    low, high = system.sigma_b, system.sigma_s
-    outside = (
-        ~np.isfinite(values)
-        | (values < low - ABSCISSA_TOLERANCE)
-        | (values > high + ABSCISSA_TOLERANCE)
-    )
-    if np.any(outside):
-        bad = float(values[outside].flat[0])
-        raise ParameterError(
-            f"sigma = {bad!r} is out of range: allowed [sigma_B, sigma_S] = "
-            f"[{low:.15g}, {high:.15g}]"
-        )
-    return np.clip(values, low, high)
-
 
 def tension_distribution(system: TetherSystem, sigma: ArrayLike) -> NDArray[np.float64] | float:
     """Space factor of the tension, P(σ) = ½ (σ_eq² − σ²).
@@ -127,8 +45,8 @@ def tension_distribution(system: TetherSystem, sigma: ArrayLike) -> NDArray[np.f
     ParameterError
         If ρL = 0 or some σ lies off the tether.
     """
-    s = tether_abscissa(system, sigma)
-    tension = 0.5 * (sigma_eq2(system) - s**2)
+    s = system.tether_abscissa(sigma)
+    tension = 0.5 * (system.sigma_eq2 - s**2)
     return scalar_or_array(tension)
 
 
