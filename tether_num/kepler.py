@@ -41,11 +41,6 @@ class Elements:
         """Perigee radius a(1 − e)."""
         return self.a * (1.0 - self.e)
 
-    @property
-    def r_apogee(self) -> np.ndarray:
-        """Apogee radius a(1 + e)."""
-        return self.a * (1.0 + self.e)
-
 
 def elements(r: np.ndarray, v: np.ndarray, mu: float = MU_KM3_S2) -> Elements:
     """Elements of the orbit through position ``r`` with velocity ``v``.

@@ -1,6 +1,6 @@
 """Checks of the arguments of the public functions, one place for all of them.
 
-Each check returns the value in its canonical Python type (``int``, ``float``, ``bool``) or raises a
+Each check returns the value in its canonical Python type (``int``, ``float``) or raises a
 :class:`~tether_num.errors.ParameterError` that names the argument, repeats the bad value and says
 what is allowed. numpy scalars are accepted like Python numbers; booleans are never numbers here.
 """
@@ -114,10 +114,3 @@ def check_choice(name: str, value: Any, allowed: Sequence[Any]) -> Any:
             f"{name} = {value!r} is unknown: allowed {', '.join(map(str, allowed))}"
         )
     return value
-
-
-def check_flag(name: str, value: Any) -> bool:
-    """``value`` if it is a bool (numpy's included)."""
-    if not isinstance(value, (bool, np.bool_)):
-        raise ParameterError(f"{name} = {value!r} is not a boolean: allowed True or False")
-    return bool(value)
