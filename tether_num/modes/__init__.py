@@ -43,7 +43,7 @@ and one approximation (:data:`APPROXIMATIONS`):
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
@@ -135,7 +135,7 @@ class Solver:
     """
 
     name: str
-    eigenvalues: Callable[..., Sequence]
+    eigenvalues: Callable[..., Iterable]
     modes: Callable[..., tuple[NDArray[np.float64], NDArray[np.float64]]]
     exact: bool
     option: str
