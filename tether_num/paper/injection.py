@@ -1,0 +1,138 @@
+"""The injection items: Fig. 3 (libration between the cuts) and the injection and ε-expansion
+tables for the SEDSAT defaults (m = 0, θ_M = 60°, δ = 2°, ν_c = 540°).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..system import SEDSAT
+from .io import new_figure, save_figure, write_csv, write_table
+from .registry import paper_item
+
+FIG3_THETA_M_DEG, FIG3_DELTA_DEG = 60.0, 2.0
+
+
+@paper_item("fig3", "Fig. 3: libration angle and rate between the cuts (SEDSAT, m = 0)")
+def fig3(out: Path) -> list[Path]:
+    """θ and θ' = dθ/dν versus ν over two orbits after the first cut (θ_M = 60°, δ = 2°)."""
+    from ..injection import first_cut, libration
+
+    first = first_cut(SEDSAT, FIG3_THETA_M_DEG, FIG3_DELTA_DEG)
+    lib = libration(first, 720.0)
+    nu = np.linspace(first.nu_i_rad, lib.nu_end_rad, 1441)
+    theta, dtheta = lib.state(nu)
+    nu_deg = np.degrees(nu)
+    fig, (ax1, ax2) = new_figure(2, 1, sharex=True, figsize=(7.0, 6.0))
+    ax1.plot(nu_deg, np.degrees(theta))
+    ax1.set_ylabel("θ (deg)")
+    ax2.plot(nu_deg, dtheta)
+    ax2.set_ylabel("θ' = dθ/dν")
+    ax2.set_xlabel("true anomaly ν of G (deg)")
+    for ax in (ax1, ax2):
+        ax.axhline(0.0, color="0.6", lw=0.8)
+        for apogee in (180.0, 540.0):
+            ax.axvline(apogee, color="0.6", ls="--", lw=0.8)
+    ax1.set_title(
+        f"Libration after the first cut: θ_M = {FIG3_THETA_M_DEG:g}°, "
+        f"δ = {FIG3_DELTA_DEG:g}°, m = 0 (apogees dashed)"
+    )
+    return [
+        save_figure(fig, out / "fig3.png"),
+        write_csv(
+            out / "fig3.csv", {"nu_deg": nu_deg, "theta_deg": np.degrees(theta), "dtheta": dtheta}
+        ),
+    ]
+
+
+@paper_item(
+    "injection",
+    "Table: the two-cut injection for the SEDSAT defaults (m = 0, θ_M = 60°, δ = 2°, ν_c = 540°)",
+)
+def injection_table(out: Path) -> list[Path]:
+    """Exact first cut, second cut, one-cut baseline and ideal cut for the SEDSAT defaults."""
+    from ..injection import first_cut, ideal_cut, one_cut, second_cut
+
+    first = first_cut(SEDSAT, 60.0, 2.0)
+    second = second_cut(first, 540.0)
+    single = one_cut(SEDSAT, 60.0, 2.0)
+    ideal = ideal_cut(SEDSAT)
+    rows = [
+        ("first cut", "u", first.u, ""),
+        ("first cut", "a", first.a_km, "km"),
+        ("first cut", "e", first.e, ""),
+        ("first cut", "nu_i", math.degrees(first.nu_i_rad), "deg"),
+        ("first cut", "theta_0", math.degrees(first.theta0_rad), "deg"),
+        ("first cut", "dtheta_0/dnu", first.dtheta0, ""),
+        ("first cut", "h_pg", first.h_pg_km, "km"),
+        ("first cut", "h_ag", first.h_ag_km, "km"),
+        ("second cut", "theta_c", math.degrees(second.theta_c_rad), "deg"),
+        ("second cut", "dtheta_c/dnu", second.dtheta_c, ""),
+        ("second cut", "a_s", second.a_s_km, "km"),
+        ("second cut", "e_s", second.e_s, ""),
+        ("second cut", "h_ps", second.h_ps_km, "km"),
+        ("second cut", "h_as", second.h_as_km, "km"),
+        ("one cut", "a", single.a_km, "km"),
+        ("one cut", "e", single.e, ""),
+        ("one cut", "h_p", single.h_p_km, "km"),
+        ("one cut", "h_a", single.h_a_km, "km"),
+        ("ideal cut", "h_ps", ideal.second.h_ps_km, "km"),
+        ("ideal cut", "h_as", ideal.second.h_as_km, "km"),
+    ]
+    return write_table(out / "injection", ("stage", "quantity", "value", "unit"), rows)
+
+
+@paper_item(
+    "expansions",
+    "Table: ε-expansions (orders 1–3) against the exact orbits for the SEDSAT "
+    "defaults (m = 0, θ_M = 60°, δ = 2°, ν_c = 540°)",
+)
+def expansions_table(out: Path) -> list[Path]:
+    """Exact orbits beside their truncated ε-expansions; "n/a" where an order is not derived."""
+    from ..approx import (
+        FIRST_CUT_KEYS,
+        ORDERS,
+        SECOND_CUT_KEYS,
+        approximate_injection,
+        approximate_one_cut,
+        exact_values,
+    )
+    from ..injection import first_cut, one_cut, second_cut
+
+    second = second_cut(first_cut(SEDSAT, 60.0, 2.0), 540.0)
+    exact = exact_values(second)
+    approx = [approximate_injection(second, k) for k in ORDERS]
+    single = one_cut(SEDSAT, 60.0, 2.0)
+    approx_single = [approximate_one_cut(SEDSAT, 60.0, 2.0, k) for k in ORDERS]
+
+    def row(stage: str, key: str, exact_value: float, approximations: list) -> tuple:
+        return (
+            stage,
+            key.removesuffix("_km"),
+            exact_value,
+            *approximations,
+            "km" if key.endswith("_km") else "",
+        )
+
+    rows = [
+        row("first cut", key, exact[key], [a.values()[key] for a in approx])
+        for key in FIRST_CUT_KEYS
+    ]
+    rows += [
+        row(
+            "second cut",
+            key,
+            exact[key],
+            [a.values()[key] if a.second.order == a.order else "n/a" for a in approx],
+        )
+        for key in SECOND_CUT_KEYS
+    ]
+    rows += [
+        row("one cut", key, getattr(single, key), [getattr(a, key) for a in approx_single])
+        for key in ("h_p_km", "h_a_km")
+    ]
+    header = ("stage", "quantity", "exact", *(f"order {k}" for k in ORDERS), "unit")
+    return write_table(out / "expansions", header, rows)

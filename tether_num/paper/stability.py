@@ -1,0 +1,156 @@
+"""The stability items: Figs. 12–14 (mode envelopes) and the stability map.
+
+All of them read one cached sweep of the paper's grid (m × θ_M, 100 orbits, 6 modes, δ = 0), which
+:mod:`tether_num.paper.claims` also reads.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from ..system import SEDSAT
+from .io import new_figure, save_figure, write_csv, write_table
+from .registry import paper_item
+
+STABILITY_MASSES_KG = (0.0, 3.0, 5.0, 10.0, 15.0)
+STABILITY_THETA_M_DEG = tuple(float(t) for t in range(51, 62))
+STABILITY_ORBITS = 100
+
+
+@lru_cache(maxsize=1)
+def _stability_grid() -> dict:
+    """The paper's sweep (m × θ_M, 100 orbits, 6 modes, δ = 0), by (m, θ_M), on all cores like
+    the lifetime optima; computed once."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ..stability import stability_sweep
+
+    with ProcessPoolExecutor() as pool:
+        results = stability_sweep(
+            SEDSAT,
+            STABILITY_MASSES_KG,
+            STABILITY_THETA_M_DEG,
+            executor=pool,
+            orbits=STABILITY_ORBITS,
+            n_modes=6,
+            progress=False,
+        )
+    return {(r.first.system.end_mass_kg, r.first.theta_m_deg): r for r in results}
+
+
+def _envelope_figure(
+    out: Path, stem: str, title: str, panels: list[tuple[float, str, str, int]]
+) -> list[Path]:
+    """Envelopes vs orbit for every θ_M, one panel per (m, direction, solution, mode)."""
+    from ..stability import DIRECTIONS, SOLUTIONS
+
+    grid = _stability_grid()
+    fig, axes = new_figure(len(panels), 1, sharex=True, figsize=(7.0, 2.6 * len(panels)))
+    axes = np.atleast_1d(axes)
+    orbits = np.arange(1, STABILITY_ORBITS + 1)
+    columns: dict[str, np.ndarray] = {"orbit": orbits}
+    cmap = __import__("matplotlib").colormaps["viridis"]
+    for ax, (m, direction, solution, mode) in zip(axes, panels):
+        d, s = DIRECTIONS.index(direction), SOLUTIONS.index(solution)
+        for k, theta in enumerate(STABILITY_THETA_M_DEG):
+            env = grid[(m, theta)].envelope[d, s, mode - 1]
+            ax.semilogy(
+                orbits,
+                env,
+                color=cmap(k / (len(STABILITY_THETA_M_DEG) - 1)),
+                lw=1.0,
+                label=f"{theta:g}°",
+            )
+            columns[f"m{m:g}_{direction}_{solution}_mode{mode}_theta{theta:g}"] = env
+        ax.set_ylabel("max |X| per orbit")
+        ax.set_title(
+            f"mode {mode}, {direction.replace('_', '-')}, {solution.replace('_', ' ')}, "
+            f"m = {m:g} kg",
+            fontsize=9,
+        )
+    axes[0].legend(title="θ_M", ncols=4, fontsize=7)
+    axes[-1].set_xlabel("orbits after the first cut")
+    fig.suptitle(title)
+    return [save_figure(fig, out / f"{stem}.png"), write_csv(out / f"{stem}.csv", columns)]
+
+
+@paper_item("fig12", "Fig. 12: in-plane, initial-speed mode envelopes with a free end (m = 0)")
+def fig12(out: Path) -> list[Path]:
+    """The four behaviours with m = 0: mode 1 secular, 2 resonant, 3 exponential, 5 bounded."""
+    return _envelope_figure(
+        out,
+        "fig12",
+        "In-plane Z envelopes, initial speed, m = 0",
+        [(0.0, "in_plane", "initial_speed", mode) for mode in (1, 2, 3, 5)],
+    )
+
+
+@paper_item("fig13", "Fig. 13: out-of-plane modes 2 and 3 with m = 3 kg (initial speed)")
+def fig13(out: Path) -> list[Path]:
+    """Out-of-plane E envelopes of modes 2 and 3 for m = 3 kg."""
+    return _envelope_figure(
+        out,
+        "fig13",
+        "Out-of-plane E envelopes, initial speed, m = 3 kg",
+        [(3.0, "out_of_plane", "initial_speed", mode) for mode in (2, 3)],
+    )
+
+
+@paper_item("fig14", "Fig. 14: mode 2, in-plane for m = 5 kg and out-of-plane for m = 10 kg")
+def fig14(out: Path) -> list[Path]:
+    """Mode-2 envelopes: in-plane with m = 5 kg, out-of-plane with m = 10 kg (initial speed)."""
+    return _envelope_figure(
+        out,
+        "fig14",
+        "Mode 2 envelopes, initial speed",
+        [(5.0, "in_plane", "initial_speed", 2), (10.0, "out_of_plane", "initial_speed", 2)],
+    )
+
+
+@paper_item("stability_map", "Stability map: verdict of every mode over the m × θ_M grid")
+def stability_map(out: Path) -> list[Path]:
+    """Verdicts (worse of the two fundamental solutions) per direction and mode on m × θ_M."""
+    from matplotlib.colors import ListedColormap
+
+    from ..stability import DIRECTIONS, stability_table
+
+    grid = _stability_grid()
+    rank = {"bounded": 0, "secular": 1, "unbounded": 2, "invalid": 3}
+    masses, thetas = STABILITY_MASSES_KG, STABILITY_THETA_M_DEG
+    fig, axes = new_figure(2, 6, sharex=True, sharey=True, figsize=(13.0, 5.0))
+    cmap = ListedColormap(["#4daf4a", "#ffcc33", "#e41a1c", "#999999"])
+    for d, direction in enumerate(DIRECTIONS):
+        for mode in range(6):
+            worst = np.array(
+                [
+                    [max(rank[w] for w in grid[(m, t)].verdicts[d, :, mode]) for t in thetas]
+                    for m in masses
+                ]
+            )
+            ax = axes[d, mode]
+            ax.imshow(
+                worst,
+                cmap=cmap,
+                vmin=-0.5,
+                vmax=3.5,
+                aspect="auto",
+                origin="lower",
+                extent=(thetas[0] - 0.5, thetas[-1] + 0.5, -0.5, len(masses) - 0.5),
+            )
+            ax.set_yticks(range(len(masses)), [f"{m:g}" for m in masses])
+            ax.set_title(f"{direction.replace('_', '-')}, mode {mode + 1}", fontsize=8)
+        axes[d, 0].set_ylabel("m (kg)")
+    for ax in axes[-1]:
+        ax.set_xlabel("θ_M (deg)")
+    fig.suptitle(
+        "Verdicts over 100 orbits: green bounded, yellow secular, red unbounded, "
+        "grey invalid (slack)"
+    )
+    header, rows = stability_table([grid[(m, t)] for m in masses for t in thetas])
+    return [
+        save_figure(fig, out / "stability_map.png"),
+        *write_table(out / "stability_map", header, rows),
+    ]
