@@ -117,6 +117,15 @@ def test_reproduce_list(capsys):
     assert {"fig3", "injection"} <= set(out["items"])
 
 
+def test_reproduce_list_is_in_figure_number_order(capsys):
+    from tether_num.paper import ORDER
+
+    assert list(run_json(capsys, "reproduce", "--list", "--json")["items"]) == list(ORDER)
+    assert main(["reproduce", "--list"]) == 0
+    listed = [line.split()[0] for line in capsys.readouterr().out.splitlines()]
+    assert listed[:3] == ["fig3", "fig4", "fig5"] and listed[-1] == "claims"
+
+
 def test_reproduce_unknown_item(capsys):
     assert main(["reproduce", "--only", "fig99", "--out", "unused"]) == 2
     assert "fig99" in capsys.readouterr().err

@@ -2,10 +2,11 @@ import csv
 import math
 
 import numpy as np
+import pytest
 
 from tether_num import SEDSAT
 from tether_num.injection import first_cut, second_cut
-from tether_num.paper import REGISTRY, reproduce
+from tether_num.paper import ORDER, REGISTRY, PaperItem, paper_item, reproduce
 
 
 def read_csv(path):
@@ -45,6 +46,44 @@ def test_injection_table_matches_the_library(tmp_path):
 
 def test_every_item_has_a_title():
     assert all(item.title for item in REGISTRY.values())
+
+
+def test_registry_is_in_figure_number_order():
+    """Figs. 3–14 by number, then the tables (Table 1 first), the stability map and claims."""
+    assert list(REGISTRY) == list(ORDER)
+    assert list(REGISTRY)[:12] == [f"fig{k}" for k in range(3, 15)]
+    assert list(REGISTRY)[12:] == [
+        "table1",
+        "injection",
+        "expansions",
+        "perturbation",
+        "stability_map",
+        "claims",
+    ]
+
+
+def test_default_run_follows_the_registry_order(tmp_path, monkeypatch):
+    calls = []
+
+    def recorder(name):
+        def write(out):
+            calls.append(name)
+            return []
+
+        return write
+
+    for name, item in REGISTRY.items():
+        monkeypatch.setitem(REGISTRY, name, PaperItem(name, item.title, recorder(name)))
+    assert list(reproduce(tmp_path, progress=False)) == list(ORDER)
+    assert calls == list(ORDER)
+
+
+def test_an_item_must_have_a_place_in_the_order():
+    with pytest.raises(ValueError, match="no place in ORDER"):
+        paper_item("fig99", "Fig. 99")(lambda out: [])
+    with pytest.raises(ValueError, match="registered twice"):
+        paper_item("fig3", "Fig. 3 again")(lambda out: [])
+    assert "fig99" not in REGISTRY and REGISTRY["fig3"].title.startswith("Fig. 3:")
 
 
 def test_eigenmode_items(tmp_path):

@@ -1,28 +1,26 @@
 """The paper's figures and tables, one function each, collected in a registry.
 
 ``tether reproduce --out DIR`` calls :func:`reproduce`, which runs every registered item (or a
-chosen few). Importing this package imports the topic modules, which registers every item:
+chosen few), in the order of :data:`ORDER`. Importing this package imports the topic modules,
+which registers every item:
 
 - :mod:`~tether_num.paper.injection`: Fig. 3, the injection and ε-expansion tables;
-- :mod:`~tether_num.paper.stability`: Figs. 12–14 and the stability map;
-- :mod:`~tether_num.paper.claims`: ``claims.md``, the paper's stability statements;
 - :mod:`~tether_num.paper.lifetime`: Figs. 4–8;
-- :mod:`~tether_num.paper.modes`: Figs. 9–11, Table 1 and the perturbation table.
+- :mod:`~tether_num.paper.modes`: Figs. 9–11, Table 1 and the perturbation table;
+- :mod:`~tether_num.paper.stability`: Figs. 12–14 and the stability map;
+- :mod:`~tether_num.paper.claims`: ``claims.md``, the paper's stability statements.
 
 :mod:`~tether_num.paper.registry` holds the registry and the run, :mod:`~tether_num.paper.io` the
 writers.
 """
 
-# isort: off
-# the items are registered (and listed) in import order
-from . import injection, stability, claims, lifetime, modes  # noqa: F401 - registers the items
-
-# isort: on
+from . import claims, injection, lifetime, modes, stability  # noqa: F401 - registers the items
 from .io import new_figure, save_figure, write_csv, write_table
-from .registry import REGISTRY, PaperItem, paper_item, reproduce
+from .registry import ORDER, REGISTRY, PaperItem, paper_item, reproduce
 from .stability import STABILITY_MASSES_KG, STABILITY_ORBITS, STABILITY_THETA_M_DEG
 
 __all__ = [
+    "ORDER",
     "REGISTRY",
     "STABILITY_MASSES_KG",
     "STABILITY_ORBITS",

@@ -3,7 +3,8 @@
 An item is a function ``item(out: Path) -> list[Path]`` that computes its data with the library
 and writes its files into the folder ``out`` (PNG for a figure, with the plotted data as CSV; CSV
 and Markdown for a table). :func:`paper_item` registers one in :data:`REGISTRY`;
-:func:`reproduce` runs every registered item, or a chosen few.
+:func:`reproduce` runs every registered item, or a chosen few. Items are listed and run in the
+order of :data:`ORDER`, whatever the order in which their modules are imported.
 """
 
 from __future__ import annotations
@@ -28,17 +29,33 @@ class PaperItem:
     write: ItemFunction
 
 
+ORDER = (
+    *(f"fig{k}" for k in range(3, 15)),
+    "table1",
+    "injection",
+    "expansions",
+    "perturbation",
+    "stability_map",
+    "claims",
+)
+"""Every item's name, in the order they are listed and run: the figures by number, Table 1 and the
+other tables, the stability map, ``claims.md``."""
+
 REGISTRY: dict[str, PaperItem] = {}
-"""Every reproducible item, by name (``fig3``, ``table1``, …), in registration order."""
+"""Every reproducible item, by name (``fig3``, ``table1``, …), in the order of :data:`ORDER`."""
 
 
 def paper_item(name: str, title: str) -> Callable[[ItemFunction], ItemFunction]:
-    """Register ``function`` as the paper item ``name`` with caption ``title``."""
+    """Register ``function`` as the item ``name`` (one of :data:`ORDER`) with caption ``title``."""
 
     def register(function: ItemFunction) -> ItemFunction:
+        if name not in ORDER:
+            raise ValueError(f"paper item {name!r} has no place in ORDER")
         if name in REGISTRY:
             raise ValueError(f"paper item {name!r} is registered twice")
         REGISTRY[name] = PaperItem(name, title, function)
+        for key in sorted(REGISTRY, key=ORDER.index):  # re-insert in the order of ORDER
+            REGISTRY[key] = REGISTRY.pop(key)
         return function
 
     return register
