@@ -126,6 +126,34 @@ def test_reproduce_list_is_in_figure_number_order(capsys):
     assert listed[:3] == ["fig3", "fig4", "fig5"] and listed[-1] == "claims"
 
 
+def test_reproduce_takes_the_system_options(tmp_path):
+    from tether_num import SEDSAT
+    from tether_num.injection import first_cut
+
+    assert main(["reproduce", "--only", "fig3", "--out", str(tmp_path / "paper")]) == 0
+    assert main(["reproduce", "--only", "fig3", "--m", "3", "--out", str(tmp_path / "m3")]) == 0
+    paper, m3 = ((tmp_path / d / "fig3.csv").read_text().splitlines() for d in ("paper", "m3"))
+    assert paper[0] == m3[0] == "nu_deg,theta_deg,dtheta" and paper[1:] != m3[1:]
+    start = first_cut(SEDSAT.replace(end_mass_kg=3.0), 60.0, 2.0)
+    assert float(m3[1].split(",")[2]) == pytest.approx(start.dtheta0, rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    "argv, fragment",
+    [
+        (["--m", "-1"], "end_mass_kg"),
+        (["--length", "abc"], "invalid float"),
+        (["--sat-mass", "0"], "sat_mass_kg"),
+    ],
+)
+def test_reproduce_bad_system_option_exits_2(tmp_path, capsys, argv, fragment):
+    out = tmp_path / "unused"
+    assert exit_status(["reproduce", "--only", "fig3", "--out", str(out), *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert fragment in err and "\n" not in err
+    assert not out.exists()
+
+
 def test_reproduce_unknown_item(capsys):
     assert main(["reproduce", "--only", "fig99", "--out", "unused"]) == 2
     assert "fig99" in capsys.readouterr().err

@@ -1,12 +1,22 @@
 import csv
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from tether_num import SEDSAT
 from tether_num.injection import first_cut, second_cut
-from tether_num.paper import ORDER, REGISTRY, PaperItem, paper_item, reproduce
+from tether_num.paper import (
+    ORDER,
+    REGISTRY,
+    STABILITY_MASSES_KG,
+    STABILITY_ORBITS,
+    STABILITY_THETA_M_DEG,
+    PaperItem,
+    paper_item,
+    reproduce,
+)
 
 
 def read_csv(path):
@@ -66,7 +76,7 @@ def test_default_run_follows_the_registry_order(tmp_path, monkeypatch):
     calls = []
 
     def recorder(name):
-        def write(out):
+        def write(out, system):
             calls.append(name)
             return []
 
@@ -80,9 +90,9 @@ def test_default_run_follows_the_registry_order(tmp_path, monkeypatch):
 
 def test_an_item_must_have_a_place_in_the_order():
     with pytest.raises(ValueError, match="no place in ORDER"):
-        paper_item("fig99", "Fig. 99")(lambda out: [])
+        paper_item("fig99", "Fig. 99")(lambda out, system: [])
     with pytest.raises(ValueError, match="registered twice"):
-        paper_item("fig3", "Fig. 3 again")(lambda out: [])
+        paper_item("fig3", "Fig. 3 again")(lambda out, system: [])
     assert "fig99" not in REGISTRY and REGISTRY["fig3"].title.startswith("Fig. 3:")
 
 
@@ -114,3 +124,54 @@ def test_eigenmode_items(tmp_path):
     assert np.all(np.diff(curves[:, 2:], axis=0) > 0)  # λ_2..6 grow with m
     header, rows = read_csv(tmp_path / "fig9.csv")
     assert abs(float(rows[0][header.index("P_m0")])) < 1e-15  # a free end is slack
+
+
+def test_items_take_the_base_system(tmp_path):
+    """The base system reaches the items; the end masses an item sweeps replace the base m."""
+    reproduce(
+        tmp_path, ["fig9"], progress=False, system=SEDSAT.replace(length_km=10.0, end_mass_kg=3.0)
+    )
+    header, rows = read_csv(tmp_path / "fig9.csv")
+    data = np.array(rows, dtype=float)
+    assert data[-1, header.index("distance_from_B_km")] == 10.0
+    assert abs(data[0, header.index("P_m0")]) < 1e-15  # the swept m = 0: a free end is slack
+
+
+def test_cached_computations_are_per_system(tmp_path):
+    """Figs. 6–8 share one cached ν_c scan: a second base system in the same process gets its own."""
+    for folder, system in (("paper", SEDSAT), ("longer", SEDSAT.replace(length_km=15.0))):
+        reproduce(tmp_path / folder, ["fig6"], progress=False, system=system)
+    paper, longer = (read_csv(tmp_path / folder / "fig6.csv") for folder in ("paper", "longer"))
+    assert paper[0] == longer[0] and paper[1] != longer[1]
+
+
+@pytest.mark.parametrize(
+    "system, differs",
+    [
+        (SEDSAT, False),
+        (SEDSAT.replace(end_mass_kg=3.0), False),  # the sweep sets m itself
+        (SEDSAT.replace(length_km=10.0), True),
+    ],
+)
+def test_claims_say_when_the_base_system_is_not_the_papers(tmp_path, monkeypatch, system, differs):
+    """claims.md on a stand-in grid (the real sweep takes minutes): the note, and the label."""
+    from tether_num.paper import claims
+
+    case = SimpleNamespace(
+        verdicts=np.full((2, 2, 6), "bounded"),
+        envelope=np.ones((2, 2, 6, STABILITY_ORBITS)),
+        growth_per_orbit=np.zeros((2, 2, 6)),
+    )
+
+    def grid(base):
+        assert base == system
+        return {(m, t): case for m in STABILITY_MASSES_KG for t in STABILITY_THETA_M_DEG}
+
+    monkeypatch.setattr(claims, "_stability_grid", grid)
+    reproduce(tmp_path, ["claims"], progress=False, system=system)
+    text = (tmp_path / "claims.md").read_text()
+    assert text.startswith("# The paper's stability claims against this computation\n")
+    assert ("base system differs from the paper's SEDSAT" in text) is differs
+    assert ("the paper's statements do not apply directly" in text) is differs
+    assert ("Sweep: SEDSAT with length_km = 10, m ∈" in text) is differs
+    assert ("Sweep: SEDSAT, m ∈" in text) is not differs

@@ -306,6 +306,7 @@ def _configure_reproduce(p: argparse.ArgumentParser) -> None:
         help="comma-separated item names to reproduce (default: all; see --list)",
     )
     p.add_argument("--list", action="store_true", help="list the items and exit")
+    add_system_options(p)
     add_json_option(p)
 
 
@@ -316,7 +317,7 @@ def _run_reproduce(args: argparse.Namespace) -> tuple[dict, str]:
         items = {name: item.title for name, item in paper.REGISTRY.items()}
         return {"items": items}, "\n".join(f"{n:<12} {t}" for n, t in items.items())
     names = None if args.only is None else [n.strip() for n in args.only.split(",") if n.strip()]
-    written = paper.reproduce(args.out, names)
+    written = paper.reproduce(args.out, names, system=system_from_args(args))
     files = {name: [str(p) for p in paths] for name, paths in written.items()}
     summary = "\n".join(f"{name}: " + ", ".join(paths) for name, paths in files.items())
     return {"out": str(args.out), "files": files}, summary

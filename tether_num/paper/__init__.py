@@ -1,8 +1,8 @@
 """The paper's figures and tables, one function each, collected in a registry.
 
 ``tether reproduce --out DIR`` calls :func:`reproduce`, which runs every registered item (or a
-chosen few), in the order of :data:`ORDER`. Importing this package imports the topic modules,
-which registers every item:
+chosen few) for a base system (default SEDSAT), in the order of :data:`ORDER`. Importing this
+package imports the topic modules, which registers every item:
 
 - :mod:`~tether_num.paper.injection`: Fig. 3, the injection and ε-expansion tables;
 - :mod:`~tether_num.paper.lifetime`: Figs. 4–8;

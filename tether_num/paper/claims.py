@@ -1,5 +1,8 @@
 """``claims.md``: the stability statements of the paper's numerical results, each next to what the
 sweep of :mod:`tether_num.paper.stability` finds, with a verdict (agrees, partly, differs).
+
+The statements are about SEDSAT; the sweep sets the end mass itself, so a base system that differs
+from SEDSAT in anything else gets a note that the statements do not apply directly.
 """
 
 from __future__ import annotations
@@ -8,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .registry import paper_item
+from ..system import SEDSAT, TetherSystem
+from .registry import paper_item, system_label
 from .stability import STABILITY_MASSES_KG, STABILITY_ORBITS, STABILITY_THETA_M_DEG, _stability_grid
 
 PAPER_UNSTABLE_MODES = {
@@ -58,11 +62,11 @@ def _orbits_to_grow(envelope: np.ndarray, factor: float) -> int | None:
 
 
 @paper_item("claims", "claims.md: the paper's stability statements against this computation")
-def claims(out: Path) -> list[Path]:
+def claims(out: Path, system: TetherSystem) -> list[Path]:
     """Each stability statement of the paper's numerical results next to what the sweep finds."""
     from ..stability import DIRECTIONS, SOLUTIONS
 
-    grid = _stability_grid()
+    grid = _stability_grid(system)
     thetas = STABILITY_THETA_M_DEG
     rows: list[tuple[str, str, str]] = []
 
@@ -156,10 +160,16 @@ def claims(out: Path) -> list[Path]:
             "agrees" if np.mean(same) > 0.9 else "partly",
         )
     )
-    lines = [
-        "# The paper's stability claims against this computation",
-        "",
-        f"Sweep: SEDSAT, m ∈ {{{', '.join(f'{m:g}' for m in STABILITY_MASSES_KG)}}} kg, "
+    lines = ["# The paper's stability claims against this computation", ""]
+    if system.replace(end_mass_kg=SEDSAT.end_mass_kg) != SEDSAT:
+        lines += [
+            "**The base system differs from the paper's SEDSAT: the paper's statements do not "
+            "apply directly.**",
+            "",
+        ]
+    lines += [
+        f"Sweep: {system_label(system)}, "
+        f"m ∈ {{{', '.join(f'{m:g}' for m in STABILITY_MASSES_KG)}}} kg, "
         f"θ_M = 51…61°, δ = 0, {STABILITY_ORBITS} orbits, 6 modes, both directions and "
         "solutions. Verdicts as defined in `tether_num.stability.verdict`. Mode 1 is left out "
         "of the per-mass lists (it is the libration's own perturbation).",

@@ -1,5 +1,6 @@
 """The injection items: Fig. 3 (libration between the cuts) and the injection and ε-expansion
-tables for the SEDSAT defaults (m = 0, θ_M = 60°, δ = 2°, ν_c = 540°).
+tables, for the base system with its own end mass (paper: SEDSAT, m = 0) and the paper's cuts
+(θ_M = 60°, δ = 2°, ν_c = 540°).
 """
 
 from __future__ import annotations
@@ -9,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..system import SEDSAT
+from ..system import TetherSystem
 from .io import new_figure, save_figure, write_csv, write_table
 from .registry import paper_item
 
@@ -17,11 +18,11 @@ FIG3_THETA_M_DEG, FIG3_DELTA_DEG = 60.0, 2.0
 
 
 @paper_item("fig3", "Fig. 3: libration angle and rate between the cuts (SEDSAT, m = 0)")
-def fig3(out: Path) -> list[Path]:
+def fig3(out: Path, system: TetherSystem) -> list[Path]:
     """θ and θ' = dθ/dν versus ν over two orbits after the first cut (θ_M = 60°, δ = 2°)."""
     from ..injection import first_cut, libration
 
-    first = first_cut(SEDSAT, FIG3_THETA_M_DEG, FIG3_DELTA_DEG)
+    first = first_cut(system, FIG3_THETA_M_DEG, FIG3_DELTA_DEG)
     lib = libration(first, 720.0)
     nu = np.linspace(first.nu_i_rad, lib.nu_end_rad, 1441)
     theta, dtheta = lib.state(nu)
@@ -38,7 +39,7 @@ def fig3(out: Path) -> list[Path]:
             ax.axvline(apogee, color="0.6", ls="--", lw=0.8)
     ax1.set_title(
         f"Libration after the first cut: θ_M = {FIG3_THETA_M_DEG:g}°, "
-        f"δ = {FIG3_DELTA_DEG:g}°, m = 0 (apogees dashed)"
+        f"δ = {FIG3_DELTA_DEG:g}°, m = {system.end_mass_kg:g} (apogees dashed)"
     )
     return [
         save_figure(fig, out / "fig3.png"),
@@ -52,14 +53,14 @@ def fig3(out: Path) -> list[Path]:
     "injection",
     "Table: the two-cut injection for the SEDSAT defaults (m = 0, θ_M = 60°, δ = 2°, ν_c = 540°)",
 )
-def injection_table(out: Path) -> list[Path]:
-    """Exact first cut, second cut, one-cut baseline and ideal cut for the SEDSAT defaults."""
+def injection_table(out: Path, system: TetherSystem) -> list[Path]:
+    """Exact first cut, second cut, one-cut baseline and ideal cut for the base system."""
     from ..injection import first_cut, ideal_cut, one_cut, second_cut
 
-    first = first_cut(SEDSAT, 60.0, 2.0)
+    first = first_cut(system, 60.0, 2.0)
     second = second_cut(first, 540.0)
-    single = one_cut(SEDSAT, 60.0, 2.0)
-    ideal = ideal_cut(SEDSAT)
+    single = one_cut(system, 60.0, 2.0)
+    ideal = ideal_cut(system)
     rows = [
         ("first cut", "u", first.u, ""),
         ("first cut", "a", first.a_km, "km"),
@@ -90,7 +91,7 @@ def injection_table(out: Path) -> list[Path]:
     "Table: ε-expansions (orders 1–3) against the exact orbits for the SEDSAT "
     "defaults (m = 0, θ_M = 60°, δ = 2°, ν_c = 540°)",
 )
-def expansions_table(out: Path) -> list[Path]:
+def expansions_table(out: Path, system: TetherSystem) -> list[Path]:
     """Exact orbits beside their truncated ε-expansions; "n/a" where an order is not derived."""
     from ..approx import (
         FIRST_CUT_KEYS,
@@ -102,11 +103,11 @@ def expansions_table(out: Path) -> list[Path]:
     )
     from ..injection import first_cut, one_cut, second_cut
 
-    second = second_cut(first_cut(SEDSAT, 60.0, 2.0), 540.0)
+    second = second_cut(first_cut(system, 60.0, 2.0), 540.0)
     exact = exact_values(second)
     approx = [approximate_injection(second, k) for k in ORDERS]
-    single = one_cut(SEDSAT, 60.0, 2.0)
-    approx_single = [approximate_one_cut(SEDSAT, 60.0, 2.0, k) for k in ORDERS]
+    single = one_cut(system, 60.0, 2.0)
+    approx_single = [approximate_one_cut(system, 60.0, 2.0, k) for k in ORDERS]
 
     def row(stage: str, key: str, exact_value: float, approximations: list) -> tuple:
         return (

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..system import SEDSAT
+from ..system import TetherSystem
 from .io import new_figure, save_figure, write_csv
-from .registry import paper_item
+from .registry import paper_item, system_label
 
 LIFETIME_MASSES_KG = tuple(float(m) for m in range(41))
 """End masses of the optimisation sweep (Figs. 4, 5), kg."""
@@ -26,34 +26,36 @@ SCAN_THETA_M_DEG, SCAN_DELTA_DEG, SCAN_POINTS = 60.0, 2.0, 2000
 
 
 @lru_cache(maxsize=1)
-def _optima() -> tuple:
-    """Optimum cuts for every m of LIFETIME_MASSES_KG (two orbits), on all cores; computed once."""
+def _optima(system: TetherSystem) -> tuple:
+    """Optimum cuts of ``system`` for every m of LIFETIME_MASSES_KG (two orbits), on all cores;
+    computed once per system."""
     from concurrent.futures import ProcessPoolExecutor
 
     from ..optimize import sweep
 
     with ProcessPoolExecutor() as pool:
-        return tuple(sweep(LIFETIME_MASSES_KG, executor=pool, progress=False))
+        return tuple(sweep(LIFETIME_MASSES_KG, system, executor=pool, progress=False))
 
 
 @lru_cache(maxsize=1)
-def _scans() -> tuple:
-    """(ν_c grid, one-cut orbit, scans per m) at θ_M = 60°, δ = 2° over two orbits."""
+def _scans(system: TetherSystem) -> tuple:
+    """(ν_c grid, one-cut orbit, scans per m) of ``system`` at θ_M = 60°, δ = 2° over two orbits;
+    computed once per system."""
     from ..injection import one_cut
     from ..optimize import scan_masses
 
     nu_c = np.linspace(0.0, 720.0, SCAN_POINTS + 1)[1:]
     return (
         nu_c,
-        one_cut(SEDSAT, SCAN_THETA_M_DEG, SCAN_DELTA_DEG),
-        tuple(scan_masses(SCAN_MASSES_KG, nu_c, SCAN_THETA_M_DEG, SCAN_DELTA_DEG)),
+        one_cut(system, SCAN_THETA_M_DEG, SCAN_DELTA_DEG),
+        tuple(scan_masses(SCAN_MASSES_KG, nu_c, SCAN_THETA_M_DEG, SCAN_DELTA_DEG, system)),
     )
 
 
 @paper_item("fig4", "Fig. 4: maximum lifetime over the cuts and the ideal maximum vs end mass")
-def fig4(out: Path) -> list[Path]:
+def fig4(out: Path, system: TetherSystem) -> list[Path]:
     """Optimum and ideal lifetimes (with the one-cut baseline) and apsidal heights vs m."""
-    optima = _optima()
+    optima = _optima(system)
     m = np.array([o.system.end_mass_kg for o in optima])
     columns = {
         "m_kg": m,
@@ -81,16 +83,19 @@ def fig4(out: Path) -> list[Path]:
     ax2.set_ylabel("height of the final orbit (km)")
     ax2.set_xlabel("end mass m (kg)")
     ax2.legend(ncols=2)
-    ax1.set_title("Longest satellite life after two cuts (SEDSAT, second cut within two orbits)")
+    ax1.set_title(
+        f"Longest satellite life after two cuts ({system_label(system)}, second cut within two "
+        "orbits)"
+    )
     return [save_figure(fig, out / "fig4.png"), write_csv(out / "fig4.csv", columns)]
 
 
 @paper_item("fig5", "Fig. 5: cut parameters (θ_M, δ, ν_c) of maximum lifetime vs end mass")
-def fig5(out: Path) -> list[Path]:
+def fig5(out: Path, system: TetherSystem) -> list[Path]:
     """Optimum θ_M (with the tension limit), δ and ν_c vs m."""
     from ..tension import tension_limit
 
-    optima = _optima()
+    optima = _optima(system)
     m = np.array([o.system.end_mass_kg for o in optima])
     columns = {
         "m_kg": m,
@@ -101,7 +106,7 @@ def fig5(out: Path) -> list[Path]:
     }
     by_mass = {o.system.end_mass_kg: o for o in optima}
     limits = [
-        tension_limit(SEDSAT.replace(end_mass_kg=mk), by_mass[mk].delta_deg, 720.0)
+        tension_limit(system.replace(end_mass_kg=mk), by_mass[mk].delta_deg, 720.0)
         for mk in TENSION_LIMIT_MASSES_KG
     ]
     fig, axes = new_figure(3, 1, sharex=True, figsize=(7.0, 8.0))
@@ -133,10 +138,17 @@ def fig5(out: Path) -> list[Path]:
 
 
 def _scan_figure(
-    out: Path, stem: str, title: str, ylabel: str, column: str, values, one_cut_value: float
+    out: Path,
+    system: TetherSystem,
+    stem: str,
+    title: str,
+    ylabel: str,
+    column: str,
+    values,
+    one_cut_value: float,
 ) -> list[Path]:
     """One curve per m against ν_c, with the one-cut value as a reference line."""
-    nu_c, _, scans = _scans()
+    nu_c, _, scans = _scans(system)
     fig, ax = new_figure(figsize=(8.0, 4.8))
     columns = {"nu_c_deg": nu_c}
     for mk, scan in zip(SCAN_MASSES_KG, scans):
@@ -154,11 +166,12 @@ def _scan_figure(
 
 
 @paper_item("fig6", "Fig. 6: apogee height of the final orbit vs ν_c (θ_M = 60°, δ = 2°)")
-def fig6(out: Path) -> list[Path]:
+def fig6(out: Path, system: TetherSystem) -> list[Path]:
     """h_as against ν_c for several m, with the one-cut apogee."""
-    _, single, _ = _scans()
+    _, single, _ = _scans(system)
     return _scan_figure(
         out,
+        system,
         "fig6",
         "Apogee after the second cut (θ_M = 60°, δ = 2°)",
         "apogee height h_as (km)",
@@ -169,11 +182,12 @@ def fig6(out: Path) -> list[Path]:
 
 
 @paper_item("fig7", "Fig. 7: perigee height of the final orbit vs ν_c (θ_M = 60°, δ = 2°)")
-def fig7(out: Path) -> list[Path]:
+def fig7(out: Path, system: TetherSystem) -> list[Path]:
     """h_ps against ν_c for several m, with the one-cut perigee."""
-    _, single, _ = _scans()
+    _, single, _ = _scans(system)
     return _scan_figure(
         out,
+        system,
         "fig7",
         "Perigee after the second cut (θ_M = 60°, δ = 2°)",
         "perigee height h_ps (km)",
@@ -184,17 +198,18 @@ def fig7(out: Path) -> list[Path]:
 
 
 @paper_item("fig8", "Fig. 8: satellite lifetime vs ν_c for several end masses (θ_M = 60°, δ = 2°)")
-def fig8(out: Path) -> list[Path]:
+def fig8(out: Path, system: TetherSystem) -> list[Path]:
     """King-Hele lifetime against ν_c for several m, with the one-cut lifetime."""
     from ..lifetime import king_hele
 
-    _, single, _ = _scans()
+    _, single, _ = _scans(system)
     return _scan_figure(
         out,
+        system,
         "fig8",
         "Lifetime after the second cut (θ_M = 60°, δ = 2°)",
         "lifetime (days)",
         "lifetime_days",
         lambda s: s.lifetime.lifetime_days,
-        float(king_hele(single, SEDSAT).lifetime_days),
+        float(king_hele(single, system).lifetime_days),
     )

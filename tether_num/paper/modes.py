@@ -8,9 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..system import SEDSAT
+from ..system import TetherSystem
 from .io import new_figure, save_figure, write_csv, write_table
-from .registry import paper_item
+from .registry import paper_item, system_label
 
 TENSION_MASSES_KG = (0.0, 1.0, 3.0, 5.0, 10.0, 15.0)
 """End masses of the tension profiles (Fig. 9), kg."""
@@ -28,33 +28,36 @@ EIGENFUNCTION_MASSES_KG = (0.0, 1.0, 5.0, 15.0)
 @paper_item(
     "fig9", "Fig. 9: tension distribution P(σ) along the 20 km tether (M = 32 kg) for several m"
 )
-def fig9(out: Path) -> list[Path]:
+def fig9(out: Path, system: TetherSystem) -> list[Path]:
     """P(σ) for several end masses, sampled at the same fractions of the tether from B."""
     from ..tension import tension_distribution
 
     fraction = np.linspace(0.0, 1.0, 201)
-    columns: dict[str, np.ndarray] = {"distance_from_B_km": fraction * SEDSAT.length_km}
+    columns: dict[str, np.ndarray] = {"distance_from_B_km": fraction * system.length_km}
     fig, ax = new_figure()
     for m in TENSION_MASSES_KG:
-        system = SEDSAT.replace(end_mass_kg=m)
-        sigma = system.sigma_b + fraction
+        case = system.replace(end_mass_kg=m)
+        sigma = case.sigma_b + fraction
         columns[f"sigma_m{m:g}"] = sigma
-        columns[f"P_m{m:g}"] = tension_distribution(system, sigma)
+        columns[f"P_m{m:g}"] = tension_distribution(case, sigma)
         ax.plot(sigma, columns[f"P_m{m:g}"], label=f"m = {m:g} kg")
     ax.set_xlabel("σ (units of L from the centre of mass G toward S)")
     ax.set_ylabel("P(σ) = ½(σ_eq² − σ²)")
-    ax.set_title("Space-dependent tension (SEDSAT: L = 20 km, M = 32 kg, ρL = 6.6 kg)")
+    ax.set_title(
+        f"Space-dependent tension ({system_label(system)}: L = {system.length_km:g} km, "
+        f"M = {system.sat_mass_kg:g} kg, ρL = {system.tether_mass_kg:g} kg)"
+    )
     ax.legend()
     return [save_figure(fig, out / "fig9.png"), write_csv(out / "fig9.csv", columns)]
 
 
 @paper_item("fig10", "Fig. 10: the first six eigenvalues λ_1…λ_6 vs end mass m (0–15 kg)")
-def fig10(out: Path) -> list[Path]:
+def fig10(out: Path, system: TetherSystem) -> list[Path]:
     """λ_1…λ_6 against m by the spectral solver."""
     from ..modes import eigenvalues
 
     lambdas = np.array(
-        [eigenvalues(SEDSAT.replace(end_mass_kg=m), 6, "spectral").lambdas for m in EIGEN_MASSES_KG]
+        [eigenvalues(system.replace(end_mass_kg=m), 6, "spectral").lambdas for m in EIGEN_MASSES_KG]
     )
     columns = {"m_kg": EIGEN_MASSES_KG, **{f"lambda_{i + 1}": lambdas[:, i] for i in range(6)}}
     fig, ax = new_figure()
@@ -62,13 +65,13 @@ def fig10(out: Path) -> list[Path]:
         ax.plot(EIGEN_MASSES_KG, lambdas[:, i], label=f"λ_{i + 1}")
     ax.set_xlabel("end mass m (kg)")
     ax.set_ylabel("eigenvalue λ")
-    ax.set_title("Transverse eigenvalues (SEDSAT)")
+    ax.set_title(f"Transverse eigenvalues ({system_label(system)})")
     ax.legend(ncols=2)
     return [save_figure(fig, out / "fig10.png"), write_csv(out / "fig10.csv", columns)]
 
 
 @paper_item("fig11", "Fig. 11: eigenfunctions Ψ_1…Ψ_6 (Ψ(σ_S) = 1) for several end masses")
-def fig11(out: Path) -> list[Path]:
+def fig11(out: Path, system: TetherSystem) -> list[Path]:
     """Ψ_1…Ψ_6 by the spectral solver, against the distance σ − σ_B from B."""
     from ..modes import eigenfunctions
 
@@ -76,8 +79,8 @@ def fig11(out: Path) -> list[Path]:
     columns: dict[str, np.ndarray] = {"sigma_minus_sigma_B": fraction}
     fig, axes = new_figure(2, 3, sharex=True, figsize=(10.0, 6.0))
     for m in EIGENFUNCTION_MASSES_KG:
-        system = SEDSAT.replace(end_mass_kg=m)
-        shapes = eigenfunctions(system, 6, "spectral", sigma=system.sigma_b + fraction)
+        case = system.replace(end_mass_kg=m)
+        shapes = eigenfunctions(case, 6, "spectral", sigma=case.sigma_b + fraction)
         columns[f"sigma_m{m:g}"] = shapes.sigma
         for i, ax in enumerate(axes.flat):
             columns[f"psi{i + 1}_m{m:g}"] = shapes.psi[i]
@@ -88,17 +91,17 @@ def fig11(out: Path) -> list[Path]:
     for ax in axes[1]:
         ax.set_xlabel("σ − σ_B (B at 0, S at 1)")
     axes[0, 0].legend(fontsize=7)
-    fig.suptitle("Transverse eigenfunctions, normalised Ψ(σ_S) = 1 (SEDSAT)")
+    fig.suptitle(f"Transverse eigenfunctions, normalised Ψ(σ_S) = 1 ({system_label(system)})")
     return [save_figure(fig, out / "fig11.png"), write_csv(out / "fig11.csv", columns)]
 
 
 @paper_item("table1", "Table 1: eigenvalues λ_2…λ_6 for end masses m = 0–15 kg")
-def table1(out: Path) -> list[Path]:
+def table1(out: Path, system: TetherSystem) -> list[Path]:
     """λ_2…λ_6 (λ_1 = 1) from the exact characteristic equation in Ferrers functions."""
     from ..modes import eigenvalues
 
     rows = [
-        (m, *eigenvalues(SEDSAT.replace(end_mass_kg=m), 6, "legendre").lambdas[1:])
+        (m, *eigenvalues(system.replace(end_mass_kg=m), 6, "legendre").lambdas[1:])
         for m in TABLE1_MASSES_KG
     ]
     header = ("m_kg", *(f"lambda_{i}" for i in range(2, 7)))
@@ -110,13 +113,14 @@ def table1(out: Path) -> list[Path]:
     "Table: perturbation series in GS/L (orders 0–8) against the exact "
     "eigenvalues, SEDSAT with a free end (m = 0)",
 )
-def perturbation_table(out: Path) -> list[Path]:
+def perturbation_table(out: Path, system: TetherSystem) -> list[Path]:
     """λ_1…λ_6 exact (Ferrers functions) and at order 3, with the relative error of every order."""
     from ..modes import eigenvalues
     from ..perturbation import EIGENVALUE_ORDERS, eigenvalue_series
 
-    exact = eigenvalues(SEDSAT, 6, "legendre").lambdas
-    series = [eigenvalue_series(SEDSAT.sigma_s, k) for k in EIGENVALUE_ORDERS]
+    free = system.replace(end_mass_kg=0.0)  # the series is for a free end
+    exact = eigenvalues(free, 6, "legendre").lambdas
+    series = [eigenvalue_series(free.sigma_s, k) for k in EIGENVALUE_ORDERS]
     rows = [
         (i + 1, exact[i], float(series[3][i]), *(float(s[i] / exact[i] - 1.0) for s in series))
         for i in range(6)

@@ -1,8 +1,10 @@
 """The registry of the paper's items and the run that writes them.
 
-An item is a function ``item(out: Path) -> list[Path]`` that computes its data with the library
-and writes its files into the folder ``out`` (PNG for a figure, with the plotted data as CSV; CSV
-and Markdown for a table). :func:`paper_item` registers one in :data:`REGISTRY`;
+An item is a function ``item(out: Path, system: TetherSystem) -> list[Path]`` that computes its
+data with the library for the base ``system`` (SEDSAT in the paper; each item sets the end masses it
+sweeps with ``system.replace(end_mass_kg=m)``) and writes its files into the folder ``out`` (PNG
+for a figure, with the plotted data as CSV; CSV and Markdown for a table). Item captions describe
+the paper's item, computed for SEDSAT. :func:`paper_item` registers one in :data:`REGISTRY`;
 :func:`reproduce` runs every registered item, or a chosen few. Items are listed and run in the
 order of :data:`ORDER`, whatever the order in which their modules are imported.
 """
@@ -10,14 +12,15 @@ order of :data:`ORDER`, whatever the order in which their modules are imported.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 
 from tqdm import tqdm
 
 from ..errors import ParameterError
+from ..system import SEDSAT, TetherSystem
 
-ItemFunction = Callable[[Path], list[Path]]
+ItemFunction = Callable[[Path, TetherSystem], list[Path]]
 
 
 @dataclass(frozen=True)
@@ -61,10 +64,39 @@ def paper_item(name: str, title: str) -> Callable[[ItemFunction], ItemFunction]:
     return register
 
 
+def system_label(system: TetherSystem) -> str:
+    """``SEDSAT``, or ``SEDSAT with …`` naming the parameters of ``system`` that differ from it.
+
+    The end mass m is left out: the items sweep it or state it beside the label.
+    """
+    changed = [
+        f"{field.name} = {getattr(system, field.name):g}"
+        for field in fields(system)
+        if field.name != "end_mass_kg"
+        and getattr(system, field.name) != getattr(SEDSAT, field.name)
+    ]
+    return "SEDSAT" + (f" with {', '.join(changed)}" if changed else "")
+
+
 def reproduce(
-    out: Path | str, names: Sequence[str] | None = None, progress: bool = True
+    out: Path | str,
+    names: Sequence[str] | None = None,
+    progress: bool = True,
+    *,
+    system: TetherSystem = SEDSAT,
 ) -> dict[str, list[Path]]:
-    """Write the chosen paper items (default: all) into the folder ``out``.
+    """Write the chosen paper items (default: all, in the order of :data:`ORDER`) into ``out``.
+
+    Parameters
+    ----------
+    out : path
+        The folder (created if missing).
+    names : sequence of str, optional
+        Item names (keys of :data:`REGISTRY`); default all.
+    progress : bool
+        Show a progress bar.
+    system : TetherSystem
+        The base system every item is computed for (default SEDSAT, the paper's).
 
     Returns
     -------
@@ -81,5 +113,5 @@ def reproduce(
     out.mkdir(parents=True, exist_ok=True)
     written = {}
     for name in tqdm(chosen, desc="reproduce", disable=not progress):
-        written[name] = REGISTRY[name].write(out)
+        written[name] = REGISTRY[name].write(out, system)
     return written

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..system import SEDSAT
+from ..system import TetherSystem
 from .io import new_figure, save_figure, write_csv, write_table
 from .registry import paper_item
 
@@ -21,16 +21,16 @@ STABILITY_ORBITS = 100
 
 
 @lru_cache(maxsize=1)
-def _stability_grid() -> dict:
-    """The paper's sweep (m × θ_M, 100 orbits, 6 modes, δ = 0), by (m, θ_M), on all cores like
-    the lifetime optima; computed once."""
+def _stability_grid(system: TetherSystem) -> dict:
+    """The paper's sweep (m × θ_M, 100 orbits, 6 modes, δ = 0) of ``system``, by (m, θ_M), on all
+    cores like the lifetime optima; computed once per system."""
     from concurrent.futures import ProcessPoolExecutor
 
     from ..stability import stability_sweep
 
     with ProcessPoolExecutor() as pool:
         results = stability_sweep(
-            SEDSAT,
+            system,
             STABILITY_MASSES_KG,
             STABILITY_THETA_M_DEG,
             executor=pool,
@@ -42,12 +42,16 @@ def _stability_grid() -> dict:
 
 
 def _envelope_figure(
-    out: Path, stem: str, title: str, panels: list[tuple[float, str, str, int]]
+    out: Path,
+    system: TetherSystem,
+    stem: str,
+    title: str,
+    panels: list[tuple[float, str, str, int]],
 ) -> list[Path]:
     """Envelopes vs orbit for every θ_M, one panel per (m, direction, solution, mode)."""
     from ..stability import DIRECTIONS, SOLUTIONS
 
-    grid = _stability_grid()
+    grid = _stability_grid(system)
     fig, axes = new_figure(len(panels), 1, sharex=True, figsize=(7.0, 2.6 * len(panels)))
     axes = np.atleast_1d(axes)
     orbits = np.arange(1, STABILITY_ORBITS + 1)
@@ -78,10 +82,11 @@ def _envelope_figure(
 
 
 @paper_item("fig12", "Fig. 12: in-plane, initial-speed mode envelopes with a free end (m = 0)")
-def fig12(out: Path) -> list[Path]:
+def fig12(out: Path, system: TetherSystem) -> list[Path]:
     """The four behaviours with m = 0: mode 1 secular, 2 resonant, 3 exponential, 5 bounded."""
     return _envelope_figure(
         out,
+        system,
         "fig12",
         "In-plane Z envelopes, initial speed, m = 0",
         [(0.0, "in_plane", "initial_speed", mode) for mode in (1, 2, 3, 5)],
@@ -89,10 +94,11 @@ def fig12(out: Path) -> list[Path]:
 
 
 @paper_item("fig13", "Fig. 13: out-of-plane modes 2 and 3 with m = 3 kg (initial speed)")
-def fig13(out: Path) -> list[Path]:
+def fig13(out: Path, system: TetherSystem) -> list[Path]:
     """Out-of-plane E envelopes of modes 2 and 3 for m = 3 kg."""
     return _envelope_figure(
         out,
+        system,
         "fig13",
         "Out-of-plane E envelopes, initial speed, m = 3 kg",
         [(3.0, "out_of_plane", "initial_speed", mode) for mode in (2, 3)],
@@ -100,10 +106,11 @@ def fig13(out: Path) -> list[Path]:
 
 
 @paper_item("fig14", "Fig. 14: mode 2, in-plane for m = 5 kg and out-of-plane for m = 10 kg")
-def fig14(out: Path) -> list[Path]:
+def fig14(out: Path, system: TetherSystem) -> list[Path]:
     """Mode-2 envelopes: in-plane with m = 5 kg, out-of-plane with m = 10 kg (initial speed)."""
     return _envelope_figure(
         out,
+        system,
         "fig14",
         "Mode 2 envelopes, initial speed",
         [(5.0, "in_plane", "initial_speed", 2), (10.0, "out_of_plane", "initial_speed", 2)],
@@ -111,13 +118,13 @@ def fig14(out: Path) -> list[Path]:
 
 
 @paper_item("stability_map", "Stability map: verdict of every mode over the m × θ_M grid")
-def stability_map(out: Path) -> list[Path]:
+def stability_map(out: Path, system: TetherSystem) -> list[Path]:
     """Verdicts (worse of the two fundamental solutions) per direction and mode on m × θ_M."""
     from matplotlib.colors import ListedColormap
 
     from ..stability import DIRECTIONS, stability_table
 
-    grid = _stability_grid()
+    grid = _stability_grid(system)
     rank = {"bounded": 0, "secular": 1, "unbounded": 2, "invalid": 3}
     masses, thetas = STABILITY_MASSES_KG, STABILITY_THETA_M_DEG
     fig, axes = new_figure(2, 6, sharex=True, sharey=True, figsize=(13.0, 5.0))
