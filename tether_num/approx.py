@@ -79,7 +79,8 @@ def _dimensional(system: TetherSystem, expansion: tuple, order: int) -> Approxim
     a, e, dh_p, dh_a = (np.asarray(x, dtype=float) for x in expansion)
     radius = system.orbit_radius_km
     values = (radius * a, e, radius * (1.0 + dh_p) - R_E_KM, radius * (1.0 + dh_a) - R_E_KM)
-    return ApproximateOrbit(*(scalar_or_array(x) for x in values), order=order)
+    a_km, e, h_p_km, h_a_km = (scalar_or_array(x) for x in values)
+    return ApproximateOrbit(a_km, e, h_p_km, h_a_km, order)
 
 
 def _pendulum_release(

@@ -29,6 +29,7 @@ from .constants import MU_KM3_S2, R_E_KM
 from .errors import IntegrationError, ParameterError
 from .kepler import Elements, check_above_surface, elements
 from .system import TetherSystem
+from .validation import check_number
 
 LIBRATION_RTOL = 1e-12
 """Default relative tolerance of the libration integration (DOP853)."""
@@ -55,11 +56,10 @@ def pendulum_rate(theta_m_deg: float, delta_deg: float) -> float:
     float
         u = √3 · sqrt(sin²θ_M − sin²δ) ≥ 0.
     """
-    for name, value in (("theta_m_deg", theta_m_deg), ("delta_deg", delta_deg)):
-        if not np.isscalar(value) or not math.isfinite(value):
-            raise ParameterError(f"{name} must be a finite number, got {value!r}")
-    if not 0.0 <= theta_m_deg < 90.0:
+    theta_m_deg = check_number("theta_m_deg", theta_m_deg, 0.0)
+    if theta_m_deg >= 90.0:
         raise ParameterError(f"theta_m_deg = {theta_m_deg!r} is out of range: allowed [0, 90)")
+    delta_deg = check_number("delta_deg", delta_deg)
     if abs(delta_deg) > theta_m_deg:
         raise ParameterError(
             f"delta_deg = {delta_deg!r} is out of range: allowed |delta| <= "
@@ -166,22 +166,22 @@ class FirstCut:
     @property
     def a_km(self) -> float:
         """Semimajor axis of G's orbit, km."""
-        return self.orbit.a_km
+        return float(self.orbit.a_km)
 
     @property
     def e(self) -> float:
         """Eccentricity of G's orbit."""
-        return self.orbit.e
+        return float(self.orbit.e)
 
     @property
     def h_pg_km(self) -> float:
         """Perigee height of G's orbit above R_E, km."""
-        return self.orbit.h_p_km
+        return float(self.orbit.h_p_km)
 
     @property
     def h_ag_km(self) -> float:
         """Apogee height of G's orbit above R_E, km."""
-        return self.orbit.h_a_km
+        return float(self.orbit.h_a_km)
 
     def to_dict(self) -> dict:
         """JSON-ready summary (unit-suffixed keys; heights above R_E)."""

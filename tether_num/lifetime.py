@@ -290,8 +290,8 @@ class Decay:
             **self.lifetime.to_dict(),
             "history": {
                 "t_days": (self.t_s / SECONDS_PER_DAY).tolist(),
-                "h_p_km": history.h_p_km.tolist(),
-                "h_a_km": history.h_a_km.tolist(),
+                "h_p_km": jsonable(history.h_p_km),
+                "h_a_km": jsonable(history.h_a_km),
             },
         }
 
@@ -372,7 +372,7 @@ def decay(
     def reentry(a_km: float, y: np.ndarray) -> float:
         return a_km * (1.0 - y[1]) - r_reentry
 
-    reentry.terminal, reentry.direction = True, -1
+    reentry.terminal, reentry.direction = True, -1  # type: ignore[attr-defined]
     sol = solve_ivp(
         rhs,
         (a, r_reentry),

@@ -50,11 +50,11 @@ def parallel_map(
     items = list(items)
     with tqdm(total=len(items), desc=desc, disable=not progress) as bar:
         if executor is None:
-            results = []
+            serial = []
             for item in items:
-                results.append(func(item))
+                serial.append(func(item))
                 bar.update()
-            return results
+            return serial
         futures = {executor.submit(func, item): k for k, item in enumerate(items)}
         results: list = [None] * len(items)
         try:

@@ -109,7 +109,7 @@ def expansions_table(out: Path, system: TetherSystem) -> list[Path]:
     single = one_cut(system, 60.0, 2.0)
     approx_single = [approximate_one_cut(system, 60.0, 2.0, k) for k in ORDERS]
 
-    def row(stage: str, key: str, exact_value: float, approximations: list) -> tuple:
+    def row(stage: str, key: str, exact_value: float | np.ndarray, approximations: list) -> tuple:
         return (
             stage,
             key.removesuffix("_km"),

@@ -7,14 +7,15 @@ display; matplotlib is imported only when a figure is made.
 from __future__ import annotations
 
 import csv
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 
-def write_csv(path: Path, columns: dict[str, Sequence]) -> Path:
-    """Write equal-length ``columns`` (name → values) as a CSV file with a header row."""
+def write_csv(path: Path, columns: Mapping[str, Any]) -> Path:
+    """Write equal-length ``columns`` (name → array-like values) as a CSV file with a header row."""
     names = list(columns)
     rows = zip(*(np.asarray(columns[n]).tolist() for n in names))
     with open(path, "w", newline="") as fh:

@@ -7,6 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..system import TetherSystem
 from .io import new_figure, save_figure, write_csv, write_table
@@ -33,7 +34,7 @@ def fig9(out: Path, system: TetherSystem) -> list[Path]:
     from ..tension import tension_distribution
 
     fraction = np.linspace(0.0, 1.0, 201)
-    columns: dict[str, np.ndarray] = {"distance_from_B_km": fraction * system.length_km}
+    columns: dict[str, ArrayLike] = {"distance_from_B_km": fraction * system.length_km}
     fig, ax = new_figure()
     for m in TENSION_MASSES_KG:
         case = system.replace(end_mass_kg=m)
