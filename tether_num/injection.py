@@ -29,6 +29,7 @@ from .constants import MU_KM3_S2, R_E_KM
 from .errors import IntegrationError, ParameterError
 from .kepler import Elements, check_above_surface, elements
 from .system import TetherSystem
+from .validation import check_eccentricity
 
 LIBRATION_RTOL = 1e-12
 """Default relative tolerance of the libration integration (DOP853)."""
@@ -306,8 +307,7 @@ def integrate_libration(
     scipy.integrate.OdeSolution
         Callable on any ν in [ν_0, ν_end]; returns (θ, θ').
     """
-    if not 0.0 <= e < 1.0:
-        raise ParameterError(f"eccentricity e = {e!r} is out of range: allowed [0, 1)")
+    e = check_eccentricity(e)
     if not nu_end_rad > nu0_rad:
         raise ParameterError(
             f"the libration must run forward: nu_end = {nu_end_rad!r} rad must "

@@ -21,14 +21,22 @@ def _short(x: float) -> str:
     return f"{x:g}".replace("e-0", "e-").replace("e+0", "e+")
 
 
-def _range_text(low: float | None, high: float | None, kind: str, closed: bool = True) -> str:
+def _closed_ends(closed: bool | tuple[bool, bool]) -> tuple[bool, bool]:
+    """Whether the low and the high bound are allowed, from one flag or a pair."""
+    return (closed, closed) if isinstance(closed, bool) else closed
+
+
+def _range_text(
+    low: float | None, high: float | None, kind: str, closed: bool | tuple[bool, bool] = True
+) -> str:
+    low_closed, high_closed = _closed_ends(closed)
     if low is not None and high is not None:
-        brackets = "[]" if closed else "()"
-        return f"{kind} in {brackets[0]}{_short(low)}, {_short(high)}{brackets[1]}"
+        opening, closing = "[" if low_closed else "(", "]" if high_closed else ")"
+        return f"{kind} in {opening}{_short(low)}, {_short(high)}{closing}"
     if low is not None:
-        return f"{kind} {'>=' if closed else '>'} {_short(low)}"
+        return f"{kind} {'>=' if low_closed else '>'} {_short(low)}"
     if high is not None:
-        return f"{kind} {'<=' if closed else '<'} {_short(high)}"
+        return f"{kind} {'<=' if high_closed else '<'} {_short(high)}"
     return kind
 
 
@@ -70,7 +78,7 @@ def check_number(
     low: float | None = None,
     high: float | None = None,
     *,
-    closed: bool = True,
+    closed: bool | tuple[bool, bool] = True,
 ) -> float:
     """``value`` as a finite ``float`` (not a bool or a string) in [low, high] (or (low, high)).
 
@@ -82,8 +90,8 @@ def check_number(
         The value to check.
     low, high : float, optional
         Bounds; None for no bound.
-    closed : bool
-        Whether the bounds belong to the allowed range.
+    closed : bool or (bool, bool)
+        Whether the bounds belong to the allowed range: both, or (low, high) separately.
 
     Returns
     -------
@@ -95,16 +103,22 @@ def check_number(
             number = float(value)
         except OverflowError:
             number = None
+    low_closed, high_closed = _closed_ends(closed)
     inside = (
         number is not None
         and math.isfinite(number)
-        and (low is None or (number >= low if closed else number > low))
-        and (high is None or (number <= high if closed else number < high))
+        and (low is None or (number >= low if low_closed else number > low))
+        and (high is None or (number <= high if high_closed else number < high))
     )
     if not inside:
         allowed = _range_text(low, high, "finite numbers", closed)
         raise ParameterError(f"{name} = {value!r} is out of range: allowed {allowed}")
     return float(number)
+
+
+def check_eccentricity(e: Any) -> float:
+    """``e`` as a ``float`` if it is the eccentricity of an elliptic orbit, in [0, 1)."""
+    return check_number("e", e, 0.0, 1.0, closed=(True, False))
 
 
 def check_choice(name: str, value: Any, allowed: Sequence[Any]) -> Any:
