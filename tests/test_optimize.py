@@ -78,7 +78,7 @@ def test_full_optimum_beats_the_reduced_problem(full_optimum, reduced_optimum):
 
 
 def test_optimum_is_taut_converged_and_near_the_second_apogee(full_optimum):
-    assert full_optimum.valid and full_optimum.converged and full_optimum.min_time_factor > 0
+    assert full_optimum.valid and full_optimum.converged and full_optimum.tension_factor_min > 0
     assert full_optimum.apogee_passage == 2 and abs(full_optimum.nu_c_deg - 540.0) < 45.0
 
 
@@ -220,7 +220,7 @@ def test_optimum_on_an_active_tension_boundary_is_taut_and_not_beaten():
     """
     best = optimize(SEDSAT, orbits=4)
     assert best.apogee_passage == 3 and best.valid
-    assert 0 < best.min_time_factor < 1e-4
+    assert 0 < best.tension_factor_min < 1e-4
     found = 0.0
     for theta_m in best.theta_m_deg + np.linspace(-0.3, 0.0, 6):
         for delta in best.delta_deg + np.linspace(-1.0, 1.0, 5):

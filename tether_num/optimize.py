@@ -188,7 +188,7 @@ class CutScan:
     slack: SlackCheck = field(repr=False)
 
     def to_dict(self) -> dict:
-        """JSON-ready columns: nu_c_deg, h_ps_km, h_as_km, e_s, lifetime_days, min_time_factor,
+        """JSON-ready columns: nu_c_deg, h_ps_km, h_as_km, e_s, lifetime_days, tension_factor_min,
         valid."""
         return {
             "nu_c_deg": self.nu_c_deg.tolist(),
@@ -196,7 +196,7 @@ class CutScan:
             "h_as_km": self.second.h_as_km.tolist(),
             "e_s": self.second.e_s.tolist(),
             "lifetime_days": np.asarray(self.lifetime.lifetime_days).tolist(),
-            "min_time_factor": np.asarray(self.slack.min_time_factor).tolist(),
+            "tension_factor_min": np.asarray(self.slack.tension_factor_min).tolist(),
             "valid": np.asarray(self.lifetime.valid).tolist(),
         }
 
@@ -260,7 +260,7 @@ class Optimum:
     lifetime : its lifetime (King-Hele).
     one_cut : lifetime of the one-cut baseline with the same θ_M and δ.
     ideal : lifetime after the ideal cuts (docs/model.md §5).
-    min_time_factor : min G between the cuts (> 0: taut).
+    tension_factor_min : min G between the cuts (> 0: taut).
     apogee_passage : the apogee passage of G whose orbit contains ν_c (1, 2, …).
     reduced : True if θ_M and δ were held fixed (only ν_c optimised).
     converged : whether conjugate gradients met the gradient tolerance.
@@ -273,7 +273,7 @@ class Optimum:
     lifetime: Lifetime = field(repr=False)
     one_cut: Lifetime = field(repr=False)
     ideal: Lifetime = field(repr=False)
-    min_time_factor: float
+    tension_factor_min: float
     apogee_passage: int
     reduced: bool
     converged: bool
@@ -291,7 +291,7 @@ class Optimum:
     @property
     def valid(self) -> bool:
         """Converged, taut between the cuts, and its lifetime within the method's validity range."""
-        return bool(self.converged and self.min_time_factor > 0 and self.lifetime.valid)
+        return bool(self.converged and self.tension_factor_min > 0 and self.lifetime.valid)
 
     def to_dict(self) -> dict:
         """JSON-ready optimum (degrees, days, km)."""
@@ -306,7 +306,7 @@ class Optimum:
             "h_ps_km": float(self.second.h_ps_km),
             "h_as_km": float(self.second.h_as_km),
             "e_s": float(self.second.e_s),
-            "min_time_factor": self.min_time_factor,
+            "tension_factor_min": self.tension_factor_min,
             "apogee_passage": self.apogee_passage,
             "reduced": self.reduced,
             "converged": self.converged,
@@ -358,7 +358,7 @@ class _Problem:
         f = -np.log(np.maximum(life, 1.0) / REFERENCE_LIFETIME_S)
         if not tension:
             return f, math.inf
-        slack = slack_check(lib, np.radians(nu_c_deg)).min_time_factor
+        slack = slack_check(lib, np.radians(nu_c_deg)).tension_factor_min
         return f + TENSION_PENALTY * np.minimum(slack, 0.0) ** 2, float(slack[0])
 
     def __call__(self, y: np.ndarray) -> tuple[float, np.ndarray]:
@@ -460,7 +460,7 @@ def optimize(
         theta_m, delta, nu_c = problem.point(result.x)
         theta_m = _restore_tension(system, theta_m, delta, nu_c)
         candidates.append(_optimum(system, atmosphere, theta_m, delta, nu_c, reduced, converged))
-    return max(candidates, key=lambda o: (o.min_time_factor > 0, o.lifetime_days))
+    return max(candidates, key=lambda o: (o.tension_factor_min > 0, o.lifetime_days))
 
 
 def _restore_tension(system: TetherSystem, theta_m: float, delta: float, nu_c: float) -> float:
@@ -472,7 +472,7 @@ def _restore_tension(system: TetherSystem, theta_m: float, delta: float, nu_c: f
 
     def margin(theta: float) -> float:
         lib = libration(first_cut(system, theta, delta), nu_c)
-        return slack_check(lib, math.radians(nu_c)).min_time_factor - TAUT_MARGIN
+        return slack_check(lib, math.radians(nu_c)).tension_factor_min - TAUT_MARGIN
 
     low = theta_m
     while margin(low) <= 0:
@@ -506,7 +506,7 @@ def _optimum(
         scan.lifetime,
         single,
         ideal,
-        float(scan.slack.min_time_factor),
+        float(scan.slack.tension_factor_min),
         int(nu_c // 360.0) + 1,
         reduced,
         converged,

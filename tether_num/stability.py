@@ -34,7 +34,7 @@ from .errors import IntegrationError, ParameterError, ValidityWarning
 from .injection import FirstCut, first_cut
 from .sweep import parallel_map
 from .system import TetherSystem
-from .tension import time_factor
+from .tension import tension_factor
 from .validation import check_integer
 
 DIRECTIONS = ("out_of_plane", "in_plane")
@@ -75,7 +75,7 @@ def coefficients(nu, theta, dtheta, e):
     damping = 2.0 * e * np.sin(nu) / kappa
     s, c = np.sin(theta), np.cos(theta)
     accel = damping * (dtheta + 1.0) - 3.0 * s * c / kappa
-    g = time_factor(theta, dtheta, e, nu)
+    g = tension_factor(theta, dtheta, e, nu)
     h = (3.0 * s * s + e * cos_nu) / kappa + 2.0 * dtheta + dtheta * dtheta
     return kappa, damping, accel, g, h
 
@@ -164,9 +164,12 @@ def _compiled():
         import numba
     except ImportError:
         return None
+    from ._core import register_compilable
+
+    register_compilable()
     jit = numba.njit(cache=True)
-    factor = jit(time_factor)
-    globals_ = {"time_factor": factor, "np": np}
+    factor = jit(tension_factor)
+    globals_ = {"tension_factor": factor, "np": np}
     coeffs = jit(_rebind(coefficients, globals_))
     peaks = jit(orbit_peaks)
     march = jit(
@@ -177,7 +180,7 @@ def _compiled():
                 "math": math,
                 "coefficients": coeffs,
                 "orbit_peaks": peaks,
-                "time_factor": factor,
+                "tension_factor": factor,
             },
         )
     )
@@ -203,7 +206,7 @@ def _march_orbits(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol, a, b, c, e3
     k = np.zeros((stages + 1, n))
     peaks = np.zeros((orbits, m))
     ends = np.zeros((orbits, n))
-    gmin = np.zeros(orbits)
+    tension_factor_min = np.zeros(orbits)
     cap = 4096
     nus = np.zeros(cap)
     ys = np.zeros((cap, n))
@@ -235,7 +238,7 @@ def _march_orbits(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol, a, b, c, e3
             rejected = False
             while True:
                 if h_abs < min_step or total > max_steps:
-                    return peaks, ends, gmin, -1
+                    return peaks, ends, tension_factor_min, -1
                 step = min(h_abs, nu_end - nu)
                 k[0] = f
                 for s in range(1, stages):
@@ -292,9 +295,9 @@ def _march_orbits(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol, a, b, c, e3
         seg_nu = nus[: count + 1]
         seg = ys[: count + 1]
         peaks[orbit] = orbit_peaks(seg_nu, seg[:, 2 : 2 + m], seg[:, 2 + m :])
-        gmin[orbit] = np.min(time_factor(seg[:, 0], seg[:, 1], e, seg_nu))
+        tension_factor_min[orbit] = np.min(tension_factor(seg[:, 0], seg[:, 1], e, seg_nu))
         ends[orbit] = y
-    return peaks, ends, gmin, total
+    return peaks, ends, tension_factor_min, total
 
 
 def _march_numpy(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol):
@@ -302,7 +305,7 @@ def _march_numpy(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol):
     m = lam.size
     peaks = np.zeros((orbits, m))
     ends = np.zeros((orbits, y0.size))
-    gmin = np.zeros(orbits)
+    tension_factor_min = np.zeros(orbits)
     y, total = y0.copy(), 0
     for orbit in range(orbits):
         span = (nu0 + 2.0 * math.pi * orbit, nu0 + 2.0 * math.pi * (orbit + 1))
@@ -320,11 +323,11 @@ def _march_numpy(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol):
                 f"time equations: integration failed in orbit {orbit + 1}: {sol.message}"
             )
         peaks[orbit] = orbit_peaks(sol.t, sol.y[2 : 2 + m].T, sol.y[2 + m :].T)
-        gmin[orbit] = np.min(time_factor(sol.y[0], sol.y[1], e, sol.t))
+        tension_factor_min[orbit] = np.min(tension_factor(sol.y[0], sol.y[1], e, sol.t))
         y = sol.y[:, -1]
         ends[orbit] = y
         total += sol.nfev // 12
-    return peaks, ends, gmin, total
+    return peaks, ends, tension_factor_min, total
 
 
 def numba_available() -> bool:
@@ -376,7 +379,7 @@ class Stability:
         :data:`DIRECTIONS` and :data:`SOLUTIONS`.
     end_states : the state y at the end of each orbit, shape (K, 2 + 8N) (layout of
         :func:`initial_state`).
-    min_tension_factor : min of G(ν) over each orbit, shape (K,).
+    tension_factor_min : min of G(ν) over each orbit, shape (K,).
     integrator : "numba" or "numpy".
     rtol, atol : integration tolerances.
     steps : accepted plus rejected DOP853 steps.
@@ -387,7 +390,7 @@ class Stability:
     orbits: int
     envelope: np.ndarray = field(repr=False)
     end_states: np.ndarray = field(repr=False)
-    min_tension_factor: np.ndarray = field(repr=False)
+    tension_factor_min: np.ndarray = field(repr=False)
     integrator: str
     rtol: float
     atol: float
@@ -396,12 +399,12 @@ class Stability:
     @property
     def slack(self) -> bool:
         """True if G(ν) ≤ 0 somewhere: the tether went slack and the model lost validity."""
-        return bool(np.any(self.min_tension_factor <= 0.0))
+        return bool(np.any(self.tension_factor_min <= 0.0))
 
     @property
     def valid_orbits(self) -> int:
         """Orbits completed before the tether first went slack (K if it never did)."""
-        slack = np.flatnonzero(self.min_tension_factor <= 0.0)
+        slack = np.flatnonzero(self.tension_factor_min <= 0.0)
         return int(slack[0]) if slack.size else self.orbits
 
     @property
@@ -506,7 +509,7 @@ def integrate_time_equations(
     y0 = initial_state(theta0_rad, dtheta0, n)
     with np.errstate(all="ignore"):
         if march is not None:
-            peaks, ends, gmin, steps = march(
+            peaks, ends, tension_factor_min, steps = march(
                 float(nu0_rad),
                 y0,
                 float(e),
@@ -530,14 +533,14 @@ def integrate_time_equations(
                 )
             used = "numba"
         else:
-            peaks, ends, gmin, steps = _march_numpy(
+            peaks, ends, tension_factor_min, steps = _march_numpy(
                 nu0_rad, y0, e, cols, out_of_plane, int(orbits), rtol, atol
             )
             used = "numpy"
     if not (np.all(np.isfinite(peaks)) and np.all(np.isfinite(ends))):
         raise IntegrationError("time equations: the solution overflowed (non-finite amplitudes)")
     envelope = peaks.T.reshape(2, 2, n, int(orbits))
-    return envelope, ends, gmin, used, int(steps)
+    return envelope, ends, tension_factor_min, used, int(steps)
 
 
 def stability(
@@ -581,7 +584,7 @@ def stability(
 
     first = first_cut(system, theta_m_deg, delta_deg)
     lambdas = np.asarray(eigenvalues(system, n_modes, method=eigen_method).lambdas, dtype=float)
-    envelope, ends, gmin, used, steps = integrate_time_equations(
+    envelope, ends, tension_factor_min, used, steps = integrate_time_equations(
         first.e,
         first.nu_i_rad,
         first.theta0_rad,
@@ -592,7 +595,9 @@ def stability(
         atol,
         integrator,
     )
-    result = Stability(first, lambdas, int(orbits), envelope, ends, gmin, used, rtol, atol, steps)
+    result = Stability(
+        first, lambdas, int(orbits), envelope, ends, tension_factor_min, used, rtol, atol, steps
+    )
     if result.slack:
         warnings.warn(
             f"the tether goes slack (G <= 0) in orbit {result.valid_orbits + 1} at "

@@ -1,6 +1,6 @@
 """Tension along the tether (docs/model.md §8).
 
-The nondimensional tension F = T/(ρ n² L²) separates into a time factor G(ν), set by the libration,
+The nondimensional tension F = T/(ρ n² L²) separates into a tension factor G(ν), set by the libration,
 and a space factor P(σ), set by the mass geometry alone:
 
     P(σ) = ½ (σ_eq² − σ²),    σ_eq² = σ_S² + 2 (M/ρL) σ_S = σ_B² + 2 (m/ρL) |σ_B|.
@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.integrate import OdeSolution
 from scipy.optimize import brentq
 
+from ._core import compilable
 from ._results import jsonable, scalar_or_array
 from .errors import IntegrationError, ParameterError
 from .injection import DEFAULT_SPAN_DEG, Libration, first_cut, integrate_libration, libration
@@ -132,7 +133,7 @@ def tension_distribution(system: TetherSystem, sigma: ArrayLike) -> NDArray[np.f
     return scalar_or_array(tension)
 
 
-# --- time factor G(ν) and loss of tension between the cuts ---------------------------------------
+# --- tension factor G(ν) and loss of tension between the cuts ------------------------------------
 
 CIRCULAR_TENSION_LIMIT_DEG = math.degrees(math.asin(math.sqrt(5.0 / 6.0)))
 """Amplitude beyond which a TS librating in a circular orbit goes slack, arcsin √(5/6) ≈ 65.905°.
@@ -141,7 +142,7 @@ With e = 0 the libration integral θ'² = 3 (sin²θ_M − sin²θ) turns G into
 G = 5/2 − 3 sin²θ_M + 2 (θ' + ½)²: its minimum, on the back swing where θ' = −½, vanishes at
 sin²θ_M = 5/6."""
 
-TIME_FACTOR_STEP_RAD = math.radians(0.25)
+TENSION_FACTOR_STEP_RAD = math.radians(0.25)
 """Sampling step in ν when locating the minima of G (each then refined by a parabola)."""
 
 THETA_M_SCAN_STEP_DEG = 1.0
@@ -151,10 +152,10 @@ THETA_M_MAX_DEG = 89.9
 """Top of the θ_M range searched for the tension limit, degrees."""
 
 
-def time_factor(
+def tension_factor(
     theta_rad: ArrayLike, dtheta: ArrayLike, e: float, nu_rad: ArrayLike
 ) -> NDArray[np.float64]:
-    """Time factor of the tension, G = (1 + θ')² − (1 − 3 cos²θ)/κ, κ = 1 + e cos ν.
+    """Tension factor G = (1 + θ')² − (1 − 3 cos²θ)/κ, κ = 1 + e cos ν.
 
     Centrifugal minus gravity-gradient load at unit distance from G, in units of ν̇² (' = d/dν);
     the tether is taut where G > 0.
@@ -167,28 +168,56 @@ def time_factor(
         Eccentricity of G's orbit.
     nu_rad : array_like
         True anomaly ν of G, rad.
+
+    Returns
+    -------
+    ndarray
+        G, dimensionless.
     """
-    kappa = 1.0 + e * np.cos(nu_rad)
-    return (1.0 + np.asarray(dtheta)) ** 2 - (1.0 - 3.0 * np.cos(theta_rad) ** 2) / kappa
+    return tension_factor_from_kappa(
+        np.asarray(theta_rad), np.asarray(dtheta), 1.0 + e * np.cos(nu_rad)
+    )
 
 
-def libration_time_factor(lib: Libration, nu_rad: ArrayLike) -> NDArray[np.float64]:
+@compilable
+def tension_factor_from_kappa(theta_rad, dtheta, kappa):
+    """Tension factor G = (1 + θ')² − (1 − 3 cos²θ)/κ for a κ = 1 + e cos ν at hand.
+
+    The form that the right-hand side of the time equations calls, which needs κ itself (scalars
+    or arrays; compiled by numba there, see :mod:`tether_num._core`).
+
+    Parameters
+    ----------
+    theta_rad, dtheta : float or ndarray
+        Libration angle θ (rad) and rate θ' = dθ/dν.
+    kappa : float or ndarray
+        κ = 1 + e cos ν, dimensionless.
+
+    Returns
+    -------
+    float or ndarray
+        G, dimensionless.
+    """
+    return (1.0 + dtheta) ** 2 - (1.0 - 3.0 * np.cos(theta_rad) ** 2) / kappa
+
+
+def libration_tension_factor(lib: Libration, nu_rad: ArrayLike) -> NDArray[np.float64]:
     """G(ν) along an integrated libration, at true anomalies ν (rad) inside its span."""
     theta, dtheta = lib.state(nu_rad)
-    return time_factor(theta, dtheta, lib.first.e, nu_rad)
+    return tension_factor(theta, dtheta, lib.first.e, nu_rad)
 
 
-def _time_factor_minima(
+def _tension_factor_minima(
     solution: OdeSolution, e: float, nu0: float, nu1: float
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Candidates for the minimum of G on [ν0, ν1]: both ends and every interior local minimum.
 
-    G is sampled every TIME_FACTOR_STEP_RAD and each discrete minimum refined to the vertex of the
+    G is sampled every TENSION_FACTOR_STEP_RAD and each discrete minimum refined to the vertex of the
     parabola through it and its neighbours (error O(step³)). Returns (ν, G), ν ascending.
     """
-    nu = np.linspace(nu0, nu1, max(int(math.ceil((nu1 - nu0) / TIME_FACTOR_STEP_RAD)), 2) + 1)
+    nu = np.linspace(nu0, nu1, max(int(math.ceil((nu1 - nu0) / TENSION_FACTOR_STEP_RAD)), 2) + 1)
     theta, dtheta = solution(nu)
-    g = time_factor(theta, dtheta, e, nu)
+    g = tension_factor(theta, dtheta, e, nu)
     k = 1 + np.flatnonzero((g[1:-1] <= g[:-2]) & (g[1:-1] < g[2:]))
     left, mid, right = g[k - 1], g[k], g[k + 1]
     curvature = left - 2.0 * mid + right
@@ -205,24 +234,24 @@ class SlackCheck:
     Attributes
     ----------
     nu_c_rad : true anomaly of the second cut, rad.
-    min_time_factor : min of G over [ν_i, ν_c].
+    tension_factor_min : min of G over [ν_i, ν_c].
     nu_min_rad : where that minimum is reached, rad.
     """
 
     nu_c_rad: float | NDArray[np.float64]
-    min_time_factor: float | NDArray[np.float64]
+    tension_factor_min: float | NDArray[np.float64]
     nu_min_rad: float | NDArray[np.float64]
 
     @property
     def taut(self) -> bool | NDArray[np.bool_]:
         """True where the tether stays under tension (G > 0) all the way to the second cut."""
-        return self.min_time_factor > 0.0
+        return self.tension_factor_min > 0.0
 
     def to_dict(self) -> dict:
-        """JSON-ready {nu_c_deg, min_time_factor, nu_min_deg, taut}."""
+        """JSON-ready {nu_c_deg, tension_factor_min, nu_min_deg, taut}."""
         return {
             "nu_c_deg": jsonable(np.degrees(self.nu_c_rad)),
-            "min_time_factor": jsonable(self.min_time_factor),
+            "tension_factor_min": jsonable(self.tension_factor_min),
             "nu_min_deg": jsonable(np.degrees(self.nu_min_rad)),
             "taut": jsonable(self.taut),
         }
@@ -243,8 +272,8 @@ def slack_check(lib: Libration, nu_c_rad: ArrayLike) -> SlackCheck:
     SlackCheck
     """
     nu_c = np.asarray(nu_c_rad, dtype=float)
-    g_c = libration_time_factor(lib, nu_c)
-    nu_min, g_min = _time_factor_minima(
+    g_c = libration_tension_factor(lib, nu_c)
+    nu_min, g_min = _tension_factor_minima(
         lib.solution, lib.first.e, lib.first.nu_i_rad, lib.nu_end_rad
     )
     running = np.minimum.accumulate(g_min)
@@ -319,10 +348,10 @@ def circular_tension_limit(nu_span_rad: float = 2.0 * math.pi) -> TensionLimit:
         )
 
     def min_g(theta_m: float) -> float:
-        return float(np.min(_time_factor_minima(swing(theta_m), 0.0, 0.0, nu_span_rad)[1]))
+        return float(np.min(_tension_factor_minima(swing(theta_m), 0.0, 0.0, nu_span_rad)[1]))
 
     theta_m = _first_zero(min_g, 1.0, 89.0)
-    nu, g = _time_factor_minima(swing(theta_m), 0.0, 0.0, nu_span_rad)
+    nu, g = _tension_factor_minima(swing(theta_m), 0.0, 0.0, nu_span_rad)
     return TensionLimit(theta_m, 0.0, None, math.degrees(nu[np.argmin(g)]), None)
 
 
@@ -364,7 +393,7 @@ def tension_limit(
         return slack_check(lib, lib.nu_end_rad)
 
     theta_m = _first_zero(
-        lambda t: check(t).min_time_factor, abs(float(delta_deg)), THETA_M_MAX_DEG
+        lambda t: check(t).tension_factor_min, abs(float(delta_deg)), THETA_M_MAX_DEG
     )
     return TensionLimit(
         theta_m,
