@@ -32,7 +32,7 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=os.cpu_count())
     args = parser.parse_args()
     if not numba_available():
-        raise SystemExit("numba is not installed: pip install -e '.[fast]'")
+        raise SystemExit("numba cannot be imported: reinstall the package (pip install -e .)")
     warnings.simplefilter("ignore")
     options = dict(orbits=STABILITY_ORBITS, n_modes=6)
     cases = len(STABILITY_MASSES_KG) * len(STABILITY_THETA_M_DEG)
@@ -70,7 +70,7 @@ def main() -> None:
     t_plain_case = (time.perf_counter() - start) / len(picks)
     by_case = {(r.first.system.end_mass_kg, r.first.theta_m_deg): r for r in fast}
     gap = max(
-        float(np.max(np.abs(p.envelope / by_case[key].envelope - 1)))
+        float(np.max(np.abs(p.envelopes / by_case[key].envelopes - 1)))
         for p, key in zip(plain, picks)
     )
     same = all(np.all(p.verdicts == by_case[key].verdicts) for p, key in zip(plain, picks))

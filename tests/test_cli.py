@@ -187,6 +187,32 @@ def test_stability_bad_input(capsys, argv, fragment):
     assert fragment in err and "\n" not in err
 
 
+def test_stability_with_given_eigenvalues(capsys):
+    out = run_json(
+        capsys, "stability", "--lambdas", "5.43,13.45", "--orbits", "2", "--modes", "3", "--json"
+    )
+    assert out["lambda"] == [1.0, 5.43, 13.45] and out["lambdas_source"] == "user"
+    assert len(out["envelope"]["in_plane"]["initial_speed"]) == 3
+    computed = run_json(capsys, "stability", "--orbits", "2", "--modes", "3", "--json")
+    assert computed["lambdas_source"] == "spectral"
+
+
+@pytest.mark.parametrize(
+    "lambdas, fragment",
+    [("13.45,5.43", "strictly increasing"), ("0.5", "> 1"), ("5,x", "not a list of numbers")],
+)
+def test_stability_bad_eigenvalues(capsys, lambdas, fragment):
+    assert exit_status(["stability", "--lambdas", lambdas, "--orbits", "1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "--lambdas" in err and fragment in err and "\n" not in err
+
+
+def test_stability_eigenvalues_and_modes_must_agree(capsys):
+    assert exit_status(["stability", "--lambdas", "5.43,13.45", "--modes", "6"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "n_modes = 6 disagrees with lambdas" in err and "\n" not in err
+
+
 def test_eigen_json(capsys):
     out = run_json(capsys, "eigen", "--m", "3", "--modes", "4", "--method", "shooting", "--json")
     assert out["method"] == "shooting" and out["m_kg"] == 3.0 and len(out["lambda"]) == 4

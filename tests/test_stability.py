@@ -1,4 +1,6 @@
 import math
+import subprocess
+import sys
 import warnings
 from concurrent.futures import ThreadPoolExecutor
 
@@ -10,6 +12,12 @@ from tether_num import SEDSAT, IntegrationError, ParameterError, ValidityWarning
 from tether_num.injection import first_cut, integrate_libration
 from tether_num.stability import (
     BOUNDED_GROWTH,
+    DIRECTIONS,
+    MIN_VALID_ORBITS,
+    SOLUTIONS,
+    UNBOUNDED_EFOLDS,
+    VERDICTS,
+    TimeEquations,
     coefficients,
     integrate_time_equations,
     numba_available,
@@ -19,12 +27,7 @@ from tether_num.stability import (
     verdict,
 )
 
-needs_numba = pytest.mark.skipif(not numba_available(), reason="numba (the fast extra) missing")
-
-
-def column(direction, solution, mode, n_modes):
-    """Index of an amplitude X in the state vector (after θ, θ')."""
-    return 2 + (2 * direction + solution) * n_modes + mode
+needs_numba = pytest.mark.skipif(not numba_available(), reason="numba cannot be imported")
 
 
 # --- the coefficients ----------------------------------------------------------------------------
@@ -54,7 +57,7 @@ def test_in_plane_mode_one_is_the_derivative_of_the_libration(integrator):
     """Z_1 (λ = 1) from (1, 0) and (0, 1) equals ∂θ/∂θ_0 and ∂θ/∂θ'_0 by finite differences."""
     first = first_cut(SEDSAT, 58.0, 0.0)
     orbits, step = 3, 1e-6
-    _, ends, _, _, _ = integrate_time_equations(
+    result = integrate_time_equations(
         first.e,
         first.nu_i_rad,
         first.theta0_rad,
@@ -79,10 +82,13 @@ def test_in_plane_mode_one_is_the_derivative_of_the_libration(integrator):
         theta_at(first.theta0_rad, first.dtheta0 + step)
         - theta_at(first.theta0_rad, first.dtheta0 - step)
     ) / (2 * step)
-    np.testing.assert_allclose(ends[:, column(1, 0, 0, 1)], d_theta0, rtol=1e-6, atol=1e-6)
-    np.testing.assert_allclose(ends[:, column(1, 1, 0, 1)], d_dtheta0, rtol=1e-6, atol=1e-6)
+    z_deviation = result.end_amplitudes("in_plane", "initial_deviation")[0]
+    z_speed = result.end_amplitudes("in_plane", "initial_speed")[0]
+    np.testing.assert_allclose(z_deviation, d_theta0, rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(z_speed, d_dtheta0, rtol=1e-6, atol=1e-6)
     # the libration itself rides along unchanged
-    np.testing.assert_allclose(ends[:, 0], theta_at(first.theta0_rad, first.dtheta0), atol=1e-9)
+    theta_ends = result.end_states[:, 0]
+    np.testing.assert_allclose(theta_ends, theta_at(first.theta0_rad, first.dtheta0), atol=1e-9)
 
 
 # --- Floquet theory in the circular orbit ---------------------------------------------------------
@@ -132,13 +138,13 @@ def test_circular_orbit_growth_matches_floquet_multipliers(out_of_plane):
     stable = [k for k, (_, _, trace) in enumerate(floquets) if abs(trace) < 1.8]
     assert rates[unstable] > 0.2 and len(stable) >= 3
     chosen = [unstable, *stable[:: len(stable) // 3][:3]]
-    envelope, _, _, _, _ = integrate_time_equations(
+    result = integrate_time_equations(
         0.0, 0.0, 0.0, math.sqrt(3) * math.sin(theta_m), lambdas[chosen], orbits=60
     )
-    d = 0 if out_of_plane else 1
+    direction = "out_of_plane" if out_of_plane else "in_plane"
     for k, index in enumerate(chosen):
-        for s in range(2):
-            env = envelope[d, s, k]
+        for solution in ("initial_deviation", "initial_speed"):
+            env = result.envelope(direction, solution, mode=k + 1)
             if index == unstable:
                 assert verdict(env) == "unbounded"
                 late = np.polyfit(np.arange(30, 60), np.log(env[30:]), 1)[0]
@@ -159,15 +165,56 @@ def test_orbit_peaks_finds_the_extremum_inside_a_step():
     assert np.all(peaks >= np.abs(x).max(axis=0))
 
 
-def test_verdict_thresholds():
+def test_verdict_shapes():
     k = np.arange(1, 101, dtype=float)
     wobble = 1 + 0.3 * np.sin(k)
     assert verdict(wobble) == "bounded"
-    assert verdict(0.99 * BOUNDED_GROWTH * np.ones(100) * np.r_[1.0, np.ones(99)]) == "bounded"
     assert verdict(k * wobble) == "secular"
     assert verdict(np.exp(0.1 * k) * wobble) == "unbounded"
-    # exponential but too slow to gain an e-fold in the second half: not unbounded
-    assert verdict(np.r_[1.0, 20 * np.exp(0.015 * k[1:])]) == "secular"
+
+
+EDGE = 1e-6
+"""Relative distance from a threshold of the envelopes built on either side of it."""
+
+
+@pytest.mark.parametrize("side, expected", [(-1, "bounded"), (+1, "secular")])
+def test_bounded_growth_threshold(side, expected):
+    """A linear drift from 1 to just below / just above BOUNDED_GROWTH times the first orbit."""
+    envelope = np.linspace(1.0, BOUNDED_GROWTH * (1 + side * EDGE), 100)
+    assert verdict(envelope) == expected
+
+
+@pytest.mark.parametrize("side, expected", [(-1, "secular"), (+1, "unbounded")])
+def test_unbounded_efolds_threshold(side, expected):
+    """Exponential growth past BOUNDED_GROWTH gaining just below / just above UNBOUNDED_EFOLDS
+    e-folds over the second half of the run (orbits 51…100)."""
+    k = np.arange(1, 101, dtype=float)
+    rate = UNBOUNDED_EFOLDS * (1 + side * EDGE) / (k[-1] - k[50])
+    envelope = np.r_[1.0, 20.0 * np.exp(rate * k[1:])]
+    assert verdict(envelope) == expected
+
+
+@pytest.mark.parametrize(
+    "slack_orbit, expected", [(MIN_VALID_ORBITS - 1, "invalid"), (MIN_VALID_ORBITS, "bounded")]
+)
+def test_min_valid_orbits_threshold(slack_orbit, expected):
+    """The tether goes slack in the orbit after one fewer / exactly MIN_VALID_ORBITS taut ones."""
+    orbits = 10
+    tension_factor_min = np.ones(orbits)
+    tension_factor_min[slack_orbit] = -0.1
+    result = TimeEquations(
+        lambdas=np.array([1.0]),
+        envelopes=np.ones((2, 2, 1, orbits)),
+        end_states=np.zeros((orbits, 10)),
+        tension_factor_min=tension_factor_min,
+        integrator="numpy",
+        steps=0,
+        rtol=1e-10,
+        atol=1e-12,
+    )
+    assert result.valid_orbits == slack_orbit
+    assert set(result.verdicts.ravel()) == {expected}
+    assert result.verdict("in_plane", mode=1) == expected
 
 
 @needs_numba
@@ -176,7 +223,7 @@ def test_envelopes_converge_under_a_tighter_tolerance(m, theta_m):
     system = SEDSAT.replace(end_mass_kg=m)
     default = stability(system, theta_m)
     tight = stability(system, theta_m, rtol=1e-11)
-    np.testing.assert_allclose(default.envelope, tight.envelope, rtol=0.01)
+    np.testing.assert_allclose(default.envelopes, tight.envelopes, rtol=0.01)
     assert np.all(default.verdicts == tight.verdicts)
 
 
@@ -186,7 +233,7 @@ def test_numba_and_numpy_integrators_give_the_same_envelopes():
     fast = stability(system, 57.0, orbits=4, integrator="numba")
     plain = stability(system, 57.0, orbits=4, integrator="numpy")
     assert (fast.integrator, plain.integrator) == ("numba", "numpy")
-    np.testing.assert_allclose(fast.envelope, plain.envelope, rtol=1e-4)
+    np.testing.assert_allclose(fast.envelopes, plain.envelopes, rtol=1e-4)
     np.testing.assert_allclose(fast.end_states, plain.end_states, rtol=1e-4, atol=1e-7)
 
 
@@ -206,11 +253,8 @@ def test_slack_tether_is_flagged():
     """Beyond the tension limit G(ν) < 0 on the back swing: flagged, verdicts invalid."""
     with pytest.warns(ValidityWarning, match="slack"):
         r = stability(SEDSAT, 75.0, orbits=6, n_modes=2)
-    assert r.slack and r.valid_orbits < MIN_VALID
+    assert r.slack and r.valid_orbits < MIN_VALID_ORBITS
     assert set(r.verdicts.ravel()) == {"invalid"}
-
-
-MIN_VALID = 4
 
 
 def test_sweep_with_an_executor_matches_serial():
@@ -222,7 +266,7 @@ def test_sweep_with_an_executor_matches_serial():
         )
     for a, b in zip(serial, parallel):
         assert a.first.system.end_mass_kg == b.first.system.end_mass_kg
-        np.testing.assert_array_equal(a.envelope, b.envelope)
+        np.testing.assert_array_equal(a.envelopes, b.envelopes)
 
 
 @pytest.mark.parametrize(
@@ -281,7 +325,7 @@ def test_full_paper_sweep_converges_under_a_tighter_tolerance():
             for rtol in (1e-10, 1e-11)
         ]
     for default, tight in zip(*runs):
-        np.testing.assert_allclose(default.envelope, tight.envelope, rtol=0.01)
+        np.testing.assert_allclose(default.envelopes, tight.envelopes, rtol=0.01)
 
 
 def test_sweep_warns_once_for_its_slack_cases():
@@ -289,3 +333,127 @@ def test_sweep_warns_once_for_its_slack_cases():
         results = stability_sweep(SEDSAT, [0.0], [55.0, 75.0], orbits=2, n_modes=1, progress=False)
     assert len(caught) == 1 and "theta_M = 75" in str(caught[0].message)
     assert [r.slack for r in results] == [False, True]
+
+
+# --- named results --------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def run():
+    return stability(SEDSAT, 55.0, orbits=8, n_modes=3)
+
+
+def test_accessors_name_the_axes_of_the_raw_arrays(run):
+    """envelope(d, s) is envelopes[d, s] in the order of DIRECTIONS and SOLUTIONS; verdict and
+    growth without a solution take the worse of the two."""
+    for i, direction in enumerate(DIRECTIONS):
+        for j, solution in enumerate(SOLUTIONS):
+            np.testing.assert_array_equal(run.envelope(direction, solution), run.envelopes[i, j])
+            np.testing.assert_array_equal(
+                run.envelope(direction, solution, mode=2), run.envelopes[i, j, 1]
+            )
+            for mode in (1, 2, 3):
+                assert run.verdict(direction, solution, mode=mode) == run.verdicts[i, j, mode - 1]
+        for mode in (1, 2, 3):
+            both = run.verdicts[i, :, mode - 1]
+            assert run.verdict(direction, mode=mode) == max(both, key=VERDICTS.index)
+            assert run.growth(direction, mode=mode) == max(run.growth_per_orbit[i, :, mode - 1])
+    assert run.envelope("in_plane", "initial_speed").shape == (run.n_modes, run.orbits) == (3, 8)
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda r: r.envelope("sideways", "initial_speed"), "direction"),
+        (lambda r: r.envelope("in_plane", "initial_rate"), "solution"),
+        (lambda r: r.verdict("in_plane", mode=0), "mode"),
+        (lambda r: r.growth("in_plane", mode=4), "mode"),
+    ],
+)
+def test_accessors_refuse_unknown_names(run, call, match):
+    with pytest.raises(ParameterError, match=match):
+        call(run)
+
+
+# --- user-given eigenvalues -----------------------------------------------------------------------
+
+
+def test_given_eigenvalues_equal_to_the_computed_ones_reproduce_the_run(run):
+    given = stability(SEDSAT, 55.0, orbits=8, lambdas=run.lambdas[1:].tolist())
+    assert (run.lambdas_source, given.lambdas_source) == ("spectral", "user")
+    assert run.lambdas[0] == given.lambdas[0] == 1.0
+    np.testing.assert_array_equal(given.lambdas, run.lambdas)
+    np.testing.assert_array_equal(given.envelopes, run.envelopes)
+    np.testing.assert_array_equal(given.end_states, run.end_states)
+    assert given.to_dict()["lambdas_source"] == "user"
+
+
+def test_other_eigenvalues_give_other_envelopes(run):
+    other = stability(SEDSAT, 55.0, orbits=8, n_modes=3, lambdas=[6.0, 14.0])
+    np.testing.assert_array_equal(other.lambdas, [1.0, 6.0, 14.0])
+    # mode 1 is the same rigid rotation (up to the shared step control); modes 2 and 3 change
+    np.testing.assert_allclose(other.envelopes[..., 0, :], run.envelopes[..., 0, :], rtol=1e-6)
+    change = np.abs(other.envelopes[..., 1:, 1:] / run.envelopes[..., 1:, 1:] - 1)
+    assert np.all(change > 1e-4)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(lambdas=[]), "lambdas"),
+        (dict(lambdas=[1.0]), r"lambdas\[0\]"),
+        (dict(lambdas=[0.5, 3.0]), r"lambdas\[0\]"),
+        (dict(lambdas=[5.0, math.inf]), r"lambdas\[1\]"),
+        (dict(lambdas=[5.0, math.nan]), r"lambdas\[1\]"),
+        (dict(lambdas=[5.0, "13"]), r"lambdas\[1\]"),
+        (dict(lambdas=[13.0, 5.0]), "strictly increasing"),
+        (dict(lambdas=[5.0, 5.0]), "strictly increasing"),
+        (dict(lambdas=[5.0, 13.0], n_modes=6), "n_modes = 6 disagrees"),
+    ],
+)
+def test_bad_given_eigenvalues(kwargs, match):
+    with pytest.raises(ParameterError, match=match):
+        stability(SEDSAT, 55.0, orbits=2, **kwargs)
+
+
+# --- argument checks, the fallback without numba --------------------------------------------------
+
+
+@pytest.mark.parametrize("e", [1.0, -0.01, math.nan])
+def test_one_eccentricity_check_for_libration_and_time_equations(e):
+    message = r"e = .* is out of range: allowed finite numbers in \[0, 1\)"
+    with pytest.raises(ParameterError, match=message):
+        integrate_time_equations(e, 0.0, 0.0, 1.0, [1.0], 1)
+    with pytest.raises(ParameterError, match=message):
+        integrate_libration(e, 0.0, 0.0, 1.0, 1.0)
+
+
+FALLBACK_SCRIPT = """
+import sys, warnings
+sys.modules["numba"] = None  # as if numba could not be imported
+from tether_num import PerformanceWarning, ParameterError
+from tether_num.stability import integrate_time_equations, numba_available
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    runs = [integrate_time_equations(0.01, 0.0, 0.0, 1.0, [1.0, 5.0], 1) for _ in range(2)]
+assert not numba_available()
+assert [r.integrator for r in runs] == ["numpy", "numpy"]
+slow = [w for w in caught if issubclass(w.category, PerformanceWarning)]
+assert len(caught) == len(slow) == 1, [str(w.message) for w in caught]
+assert "25x slower" in str(slow[0].message)
+try:
+    integrate_time_equations(0.01, 0.0, 0.0, 1.0, [1.0], 1, integrator="numba")
+except ParameterError as exc:
+    assert "numba" in str(exc)
+else:
+    raise AssertionError("integrator='numba' without numba must be refused")
+print("ok")
+"""
+
+
+def test_without_numba_the_numpy_path_runs_with_one_warning():
+    proc = subprocess.run(
+        [sys.executable, "-c", FALLBACK_SCRIPT], capture_output=True, text=True, timeout=300
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == "ok"

@@ -5,13 +5,21 @@ first cut, libration in the elliptic orbit, second cut, lifetime, tension, trans
 their stability. Plain floats and numpy arrays; units are in the names and docstrings.
 """
 
-from .errors import IntegrationError, OrbitError, ParameterError, TetherError, ValidityWarning
+from .errors import (
+    IntegrationError,
+    OrbitError,
+    ParameterError,
+    PerformanceWarning,
+    TetherError,
+    ValidityWarning,
+)
 from .system import SEDSAT, TetherSystem
 
 __all__ = [
     "IntegrationError",
     "OrbitError",
     "ParameterError",
+    "PerformanceWarning",
     "SEDSAT",
     "TetherError",
     "TetherSystem",

@@ -150,6 +150,20 @@ def parse_values(text: str) -> list[float]:
     return values
 
 
+def parse_lambdas(text: str) -> list[float]:
+    """Eigenvalues λ_2,…,λ_N from "5.43,13.45,...", checked by the library (for ``--lambdas``)."""
+    from .stability import check_lambdas
+
+    try:
+        values = [float(part) for part in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a list of numbers L2,L3,...") from None
+    try:
+        return check_lambdas(values).tolist()
+    except TetherError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def _format_table(rows: list[tuple[str, float, str]]) -> str:
     width = max(len(name) for name, _, _ in rows)
     return "\n".join(f"  {name:<{width}}  {value:>14.8g} {unit}" for name, value, unit in rows)
@@ -378,7 +392,21 @@ def _configure_stability(p: argparse.ArgumentParser) -> None:
         help="libration amplitude(s) theta_M before the first cut (delta = 0), deg (default 55)",
     )
     p.add_argument("--orbits", type=int, default=100, metavar="K", help="orbits of G (default 100)")
-    p.add_argument("--modes", type=int, default=6, metavar="N", help="transverse modes (default 6)")
+    p.add_argument(
+        "--modes",
+        type=int,
+        default=None,
+        metavar="N",
+        help="transverse modes (default 6, or one more than the --lambdas given)",
+    )
+    p.add_argument(
+        "--lambdas",
+        type=parse_lambdas,
+        default=None,
+        metavar="L2,L3,...",
+        help="use these eigenvalues lambda_2,...,lambda_N (as in the paper's Table 1; "
+        "lambda_1 = 1) instead of computed ones",
+    )
     p.add_argument(
         "--integrator",
         choices=("auto", "numba", "numpy"),
@@ -405,6 +433,7 @@ def _run_stability(args: argparse.Namespace) -> tuple[dict, str]:
             orbits=args.orbits,
             n_modes=args.modes,
             integrator=args.integrator,
+            lambdas=args.lambdas,
         )
     summary = table_output(args, *stability_table(results))
     payload = results[0].to_dict() if cases == 1 else {"cases": [r.to_dict() for r in results]}

@@ -24,3 +24,7 @@ class IntegrationError(TetherError):
 
 class ValidityWarning(UserWarning):
     """A result was computed outside the validity range of the model used."""
+
+
+class PerformanceWarning(RuntimeWarning):
+    """A slower path computes the result (e.g. numpy instead of the compiled integrator)."""

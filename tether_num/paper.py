@@ -279,8 +279,6 @@ def _envelope_figure(
     out: Path, stem: str, title: str, panels: list[tuple[float, str, str, int]]
 ) -> list[Path]:
     """Envelopes vs orbit for every θ_M, one panel per (m, direction, solution, mode)."""
-    from .stability import DIRECTIONS, SOLUTIONS
-
     grid = _stability_grid()
     fig, axes = new_figure(len(panels), 1, sharex=True, figsize=(7.0, 2.6 * len(panels)))
     axes = np.atleast_1d(axes)
@@ -288,9 +286,8 @@ def _envelope_figure(
     columns: dict[str, np.ndarray] = {"orbit": orbits}
     cmap = __import__("matplotlib").colormaps["viridis"]
     for ax, (m, direction, solution, mode) in zip(axes, panels):
-        d, s = DIRECTIONS.index(direction), SOLUTIONS.index(solution)
         for k, theta in enumerate(STABILITY_THETA_M_DEG):
-            env = grid[(m, theta)].envelope[d, s, mode - 1]
+            env = grid[(m, theta)].envelope(direction, solution, mode)
             ax.semilogy(
                 orbits,
                 env,
@@ -349,22 +346,21 @@ def stability_map(out: Path) -> list[Path]:
     """Verdicts (worse of the two fundamental solutions) per direction and mode on m × θ_M."""
     from matplotlib.colors import ListedColormap
 
-    from .stability import DIRECTIONS, stability_table
+    from .stability import DIRECTIONS, VERDICTS, stability_table
 
     grid = _stability_grid()
-    rank = {"bounded": 0, "secular": 1, "unbounded": 2, "invalid": 3}
     masses, thetas = STABILITY_MASSES_KG, STABILITY_THETA_M_DEG
     fig, axes = new_figure(2, 6, sharex=True, sharey=True, figsize=(13.0, 5.0))
     cmap = ListedColormap(["#4daf4a", "#ffcc33", "#e41a1c", "#999999"])
     for d, direction in enumerate(DIRECTIONS):
-        for mode in range(6):
+        for mode in range(1, 7):
             worst = np.array(
                 [
-                    [max(rank[w] for w in grid[(m, t)].verdicts[d, :, mode]) for t in thetas]
+                    [VERDICTS.index(grid[(m, t)].verdict(direction, mode=mode)) for t in thetas]
                     for m in masses
                 ]
             )
-            ax = axes[d, mode]
+            ax = axes[d, mode - 1]
             ax.imshow(
                 worst,
                 cmap=cmap,
@@ -375,7 +371,7 @@ def stability_map(out: Path) -> list[Path]:
                 extent=(thetas[0] - 0.5, thetas[-1] + 0.5, -0.5, len(masses) - 0.5),
             )
             ax.set_yticks(range(len(masses)), [f"{m:g}" for m in masses])
-            ax.set_title(f"{direction.replace('_', '-')}, mode {mode + 1}", fontsize=8)
+            ax.set_title(f"{direction.replace('_', '-')}, mode {mode}", fontsize=8)
         axes[d, 0].set_ylabel("m (kg)")
     for ax in axes[-1]:
         ax.set_xlabel("θ_M (deg)")
@@ -406,10 +402,10 @@ def _unstable_modes(grid: dict, m: float) -> dict[tuple[str, int], list[float]]:
 
     found: dict[tuple[str, int], list[float]] = {}
     for theta in STABILITY_THETA_M_DEG:
-        words = grid[(m, theta)].verdicts
-        for d, direction in enumerate(DIRECTIONS):
-            for mode in range(2, words.shape[-1] + 1):
-                if "unbounded" in words[d, :, mode - 1]:
+        run = grid[(m, theta)]
+        for direction in DIRECTIONS:
+            for mode in range(2, run.n_modes + 1):
+                if run.verdict(direction, mode=mode) == "unbounded":
                     found.setdefault((direction, mode), []).append(theta)
     return found
 
@@ -420,15 +416,7 @@ def _describe(modes) -> str:
 
 def _growth(grid: dict, m: float, direction: str, mode: int) -> np.ndarray:
     """Largest growth rate of the two solutions (e-folds/orbit) at each θ_M of the sweep."""
-    from .stability import DIRECTIONS
-
-    d = DIRECTIONS.index(direction)
-    return np.array(
-        [
-            float(np.max(grid[(m, t)].growth_per_orbit[d, :, mode - 1]))
-            for t in STABILITY_THETA_M_DEG
-        ]
-    )
+    return np.array([grid[(m, t)].growth(direction, mode=mode) for t in STABILITY_THETA_M_DEG])
 
 
 def _orbits_to_grow(envelope: np.ndarray, factor: float) -> int | None:
@@ -448,20 +436,23 @@ def claims(out: Path) -> list[Path]:
     def judge(paper: set, ours: set) -> str:
         return "agrees" if paper == ours else "partly" if paper & ours else "differs"
 
-    first = [grid[(0.0, t)].verdicts[1, 1, 0] for t in thetas]
+    first = [grid[(0.0, t)].verdict("in_plane", "initial_speed", mode=1) for t in thetas]
+    first_deviation = {
+        grid[(0.0, t)].verdict("in_plane", "initial_deviation", mode=1) for t in thetas
+    }
     rows.append(
         (
             "m = 0: in-plane mode 1 (a perturbation of the rigid libration) grows steadily "
             "at every θ_M",
             f"in-plane mode 1, initial speed: {', '.join(sorted(set(first)))} at all "
             f"θ_M = 51–61°; the initial-deviation solution stays "
-            f"{', '.join(sorted({grid[(0.0, t)].verdicts[1, 0, 0] for t in thetas}))} (a cut "
+            f"{', '.join(sorted(first_deviation))} (a cut "
             "at θ = 0 leaves the libration energy unchanged to first order)",
             "agrees" if set(first) == {"secular"} else "differs",
         )
     )
     g2 = _growth(grid, 0.0, "in_plane", 2)
-    unstable2 = [t for t in thetas if "unbounded" in grid[(0.0, t)].verdicts[1, :, 1]]
+    unstable2 = [t for t in thetas if grid[(0.0, t)].verdict("in_plane", mode=2) == "unbounded"]
     rows.append(
         (
             "m = 0: in-plane mode 2 grows moderately at intermediate θ_M, most near 55° "
@@ -477,7 +468,9 @@ def claims(out: Path) -> list[Path]:
         )
     )
     g3, g4 = _growth(grid, 0.0, "in_plane", 3), _growth(grid, 0.0, "in_plane", 4)
-    all34 = all("unbounded" in grid[(0.0, t)].verdicts[1, :, k] for t in thetas for k in (2, 3))
+    all34 = all(
+        grid[(0.0, t)].verdict("in_plane", mode=k) == "unbounded" for t in thetas for k in (3, 4)
+    )
     rising = bool(np.all(np.diff(g3) > 0))
     rows.append(
         (
@@ -507,7 +500,7 @@ def claims(out: Path) -> list[Path]:
         ((k, t) for k in range(2, 7) for t in thetas),
         key=lambda kt: _growth(grid, 0.0, "in_plane", kt[0])[thetas.index(kt[1])],
     )
-    env = grid[(0.0, fastest[1])].envelope[1, 1, fastest[0] - 1]
+    env = grid[(0.0, fastest[1])].envelope("in_plane", "initial_speed", fastest[0])
     rows.append(
         (
             "m = 0: the fastest-growing mode needs about four orbits to develop (the "
@@ -520,10 +513,10 @@ def claims(out: Path) -> list[Path]:
         )
     )
     same = [
-        grid[key].verdicts[d, 0, k] == grid[key].verdicts[d, 1, k]
+        grid[key].verdict(d, SOLUTIONS[0], mode=k) == grid[key].verdict(d, SOLUTIONS[1], mode=k)
         for key in grid
-        for d in range(len(DIRECTIONS))
-        for k in range(6)
+        for d in DIRECTIONS
+        for k in range(1, 7)
     ]
     rows.append(
         (

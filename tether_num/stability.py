@@ -13,8 +13,15 @@ direction the two fundamental solutions "initial deviation" (X, X') = (1, 0) and
 |X| in each orbit (the envelope); a log-linear fit gives a growth rate per orbit, and the envelope's
 shape a verdict: bounded, secular (linear drift, as the libration's own mode 1) or unbounded.
 
-Two integrators give the same envelopes: a compiled DOP853 (numba, the ``fast`` extra) and scipy's
-``solve_ivp(DOP853)`` with a numpy right-hand side. Both use scipy's DOP853 tableau and error norm.
+Two integrators give the same envelopes: DOP853 compiled with numba (the default,
+:mod:`tether_num._core.dop853`, which carries its own copy of Hairer's tableau and follows scipy's
+error norm and step control) and scipy's ``solve_ivp(DOP853)`` with the numpy right-hand side below
+(the reference, and the fallback, about 25× slower, when numba cannot be imported).
+
+Results are named: :class:`TimeEquations` (and :class:`Stability`, which adds the first cut) hold
+the raw arrays with axes (direction, solution, mode, orbit) in the order of :data:`DIRECTIONS` and
+:data:`SOLUTIONS`, and accessors by name, e.g. ``result.envelope("in_plane", "initial_speed")`` or
+``result.verdict("out_of_plane", mode=2)``.
 """
 
 from __future__ import annotations
@@ -28,20 +35,32 @@ from functools import lru_cache, partial
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.integrate._ivp import dop853_coefficients as dop853
 
-from .errors import IntegrationError, ParameterError, ValidityWarning
+from ._core import compilable
+from .errors import IntegrationError, ParameterError, PerformanceWarning, ValidityWarning
 from .injection import FirstCut, first_cut
 from .sweep import parallel_map
 from .system import TetherSystem
-from .tension import tension_factor
-from .validation import check_integer
+from .tension import tension_factor, tension_factor_from_kappa
+from .validation import check_choice, check_eccentricity, check_integer, check_number
 
 DIRECTIONS = ("out_of_plane", "in_plane")
 """Directions of the transverse deviation: η (out of plane, E) and ζ (in plane, Z)."""
 
 SOLUTIONS = ("initial_deviation", "initial_speed")
 """Fundamental solutions: (X, X') = (1, 0) and (0, 1) at the first cut."""
+
+VERDICTS = ("bounded", "secular", "unbounded", "invalid")
+"""The verdicts, from the mildest to the worst (see :func:`verdict`)."""
+
+INTEGRATORS = ("auto", "numba", "numpy")
+"""Integrator choices: the compiled DOP853 when numba imports ("auto"), or one of the two."""
+
+DEFAULT_MODES = 6
+"""Transverse modes followed when neither ``n_modes`` nor ``lambdas`` say otherwise."""
+
+RIGID_LAMBDA = 1.0
+"""λ_1, the eigenvalue of mode 1, the rigid rotation Ψ = σ: exactly 1 for every system."""
 
 DEFAULT_RTOL = 1e-10
 DEFAULT_ATOL = 1e-12
@@ -62,20 +81,30 @@ MAX_STEPS_PER_ORBIT = 2_000_000
 # --- the equations -------------------------------------------------------------------------------
 
 
+@compilable
 def coefficients(nu, theta, dtheta, e):
-    """Coefficients of Eq. 9 at (ν, θ, θ'), for scalars or arrays.
+    """Coefficients of Eq. 9 at (ν, θ, θ'), for scalars or arrays (compiled into the kernel).
+
+    Parameters
+    ----------
+    nu, theta : float or ndarray
+        True anomaly ν and libration angle θ, rad.
+    dtheta : float or ndarray
+        Libration rate θ' = dθ/dν.
+    e : float
+        Eccentricity of G's orbit.
 
     Returns
     -------
     tuple
-        (κ, damping 2e sin ν/κ, libration acceleration θ'', G, H).
+        (κ, damping 2e sin ν/κ, libration acceleration θ'', tension factor G, H), dimensionless.
     """
     cos_nu = np.cos(nu)
     kappa = 1.0 + e * cos_nu
     damping = 2.0 * e * np.sin(nu) / kappa
     s, c = np.sin(theta), np.cos(theta)
     accel = damping * (dtheta + 1.0) - 3.0 * s * c / kappa
-    g = tension_factor(theta, dtheta, e, nu)
+    g = tension_factor_from_kappa(theta, dtheta, kappa)
     h = (3.0 * s * s + e * cos_nu) / kappa + 2.0 * dtheta + dtheta * dtheta
     return kappa, damping, accel, g, h
 
@@ -112,6 +141,7 @@ def time_equations_rhs(
     return np.concatenate(([y[1], accel], v, damping * v - stiffness * x))
 
 
+@compilable
 def orbit_peaks(nu: np.ndarray, x: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Largest |X| over an orbit from the step points, each step's cubic Hermite interpolant.
 
@@ -154,150 +184,30 @@ def orbit_peaks(nu: np.ndarray, x: np.ndarray, v: np.ndarray) -> np.ndarray:
     return largest
 
 
-# --- compiled integrator (numba) ------------------------------------------------------------------
+# --- the two integrators --------------------------------------------------------------------------
 
 
 @lru_cache(maxsize=1)
 def _compiled():
-    """The numba kernels, compiled on first use (None when numba is not installed)."""
+    """The compiled DOP853 march, built on first use (None when numba cannot be imported)."""
     try:
-        import numba
+        import numba  # noqa: F401 - only whether it imports
     except ImportError:
         return None
-    from ._core import register_compilable
+    from ._core.dop853 import compile_march
 
-    register_compilable()
-    jit = numba.njit(cache=True)
-    factor = jit(tension_factor)
-    globals_ = {"tension_factor": factor, "np": np}
-    coeffs = jit(_rebind(coefficients, globals_))
-    peaks = jit(orbit_peaks)
-    march = jit(
-        _rebind(
-            _march_orbits,
-            {
-                "np": np,
-                "math": math,
-                "coefficients": coeffs,
-                "orbit_peaks": peaks,
-                "tension_factor": factor,
-            },
-        )
+    return compile_march(coefficients, orbit_peaks)
+
+
+@lru_cache(maxsize=1)
+def _warn_numpy_fallback() -> None:
+    """Say once per process that the numpy path stands in for the compiled one."""
+    warnings.warn(
+        "numba cannot be imported: the time equations are integrated by scipy's solve_ivp with "
+        "a numpy right-hand side, about 25x slower than the compiled DOP853 (same envelopes)",
+        PerformanceWarning,
+        stacklevel=3,
     )
-    return march
-
-
-def _rebind(func, namespace):
-    """A copy of ``func`` whose globals are ``namespace`` (so numba sees compiled callees)."""
-    import types
-
-    return types.FunctionType(func.__code__, {**func.__globals__, **namespace}, func.__name__)
-
-
-def _march_orbits(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol, a, b, c, e3, e5, max_steps):
-    """DOP853 over ``orbits`` orbits from ν_0, with scipy's tableau, error norm and step control.
-
-    Returns (peaks (K, m), end states (K, n), min G per orbit (K,), steps taken); a negative step
-    count signals a failure (step size underflow or too many steps).
-    """
-    n = y0.size
-    m = lam.size
-    stages = b.size
-    k = np.zeros((stages + 1, n))
-    peaks = np.zeros((orbits, m))
-    ends = np.zeros((orbits, n))
-    tension_factor_min = np.zeros(orbits)
-    cap = 4096
-    nus = np.zeros(cap)
-    ys = np.zeros((cap, n))
-    y = y0.copy()
-    f = np.zeros(n)
-    ynew = np.zeros(n)
-    ytmp = np.zeros(n)
-
-    def rhs(nu, state, out):
-        kappa, damping, accel, g, h = coefficients(nu, state[0], state[1], e)
-        out[0] = state[1]
-        out[1] = accel
-        for j in range(m):
-            stiff = lam[j] * g + (1.0 / kappa if out_of_plane[j] > 0.0 else -h)
-            out[2 + j] = state[2 + m + j]
-            out[2 + m + j] = damping * state[2 + m + j] - stiff * state[2 + j]
-
-    rhs(nu0, y, f)
-    h_abs = 1e-3
-    total = 0
-    nu = nu0
-    for orbit in range(orbits):
-        nu_end = nu0 + 2.0 * math.pi * (orbit + 1)
-        count = 0
-        nus[0] = nu
-        ys[0] = y
-        while nu < nu_end:
-            min_step = 10.0 * abs(np.nextafter(nu, np.inf) - nu)
-            rejected = False
-            while True:
-                if h_abs < min_step or total > max_steps:
-                    return peaks, ends, tension_factor_min, -1
-                step = min(h_abs, nu_end - nu)
-                k[0] = f
-                for s in range(1, stages):
-                    for i in range(n):
-                        acc = 0.0
-                        for r in range(s):
-                            acc += a[s, r] * k[r, i]
-                        ytmp[i] = y[i] + step * acc
-                    rhs(nu + c[s] * step, ytmp, k[s])
-                for i in range(n):
-                    acc = 0.0
-                    for r in range(stages):
-                        acc += b[r] * k[r, i]
-                    ynew[i] = y[i] + step * acc
-                rhs(nu + step, ynew, k[stages])
-                err5 = 0.0
-                err3 = 0.0
-                for i in range(n):
-                    scale = atol + max(abs(y[i]), abs(ynew[i])) * rtol
-                    s5 = 0.0
-                    s3 = 0.0
-                    for r in range(stages + 1):
-                        s5 += e5[r] * k[r, i]
-                        s3 += e3[r] * k[r, i]
-                    err5 += (s5 / scale) ** 2
-                    err3 += (s3 / scale) ** 2
-                if err5 == 0.0 and err3 == 0.0:
-                    error = 0.0
-                else:
-                    error = step * err5 / math.sqrt((err5 + 0.01 * err3) * n)
-                total += 1
-                if error < 1.0:
-                    grow = 10.0 if error == 0.0 else min(10.0, 0.9 * error ** (-1.0 / 8.0))
-                    if rejected:
-                        grow = min(1.0, grow)
-                    h_abs = step * grow
-                    break
-                h_abs = step * max(0.2, 0.9 * error ** (-1.0 / 8.0))
-                rejected = True
-            nu = nu + step if nu + step < nu_end else nu_end
-            y[:] = ynew
-            f[:] = k[stages]
-            count += 1
-            if count >= cap:
-                cap *= 2
-                grown_nus = np.zeros(cap)
-                grown_ys = np.zeros((cap, n))
-                grown_nus[:count] = nus[:count]
-                grown_ys[:count] = ys[:count]
-                nus = grown_nus
-                ys = grown_ys
-            nus[count] = nu
-            ys[count] = y
-        seg_nu = nus[: count + 1]
-        seg = ys[: count + 1]
-        peaks[orbit] = orbit_peaks(seg_nu, seg[:, 2 : 2 + m], seg[:, 2 + m :])
-        tension_factor_min[orbit] = np.min(tension_factor(seg[:, 0], seg[:, 1], e, seg_nu))
-        ends[orbit] = y
-    return peaks, ends, tension_factor_min, total
 
 
 def _march_numpy(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol):
@@ -331,7 +241,7 @@ def _march_numpy(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol):
 
 
 def numba_available() -> bool:
-    """Whether the compiled integrator (the ``fast`` extra, numba) can be used."""
+    """Whether the compiled integrator can be used (numba imports)."""
     return _compiled() is not None
 
 
@@ -367,34 +277,78 @@ def verdict(envelope: np.ndarray) -> str:
 
 
 @dataclass(frozen=True)
-class Stability:
-    """Envelopes and verdicts of the transverse modes over K orbits after the first cut.
+class TimeEquations:
+    """Eq. 9 integrated over K orbits: the envelopes of every mode, direction and solution.
 
     Attributes
     ----------
-    first : the first cut (δ = 0 in the paper's procedure).
-    lambdas : eigenvalues λ_1..λ_N used.
-    orbits : number of orbits K integrated.
-    envelope : max |X| per orbit, shape (2 directions, 2 solutions, N, K) in the order of
-        :data:`DIRECTIONS` and :data:`SOLUTIONS`.
-    end_states : the state y at the end of each orbit, shape (K, 2 + 8N) (layout of
-        :func:`initial_state`).
-    tension_factor_min : min of G(ν) over each orbit, shape (K,).
-    integrator : "numba" or "numpy".
-    rtol, atol : integration tolerances.
-    steps : accepted plus rejected DOP853 steps.
+    lambdas : ndarray, shape (N,)
+        Eigenvalues λ_1…λ_N used, dimensionless.
+    envelopes : ndarray, shape (2, 2, N, K)
+        max |X| over each orbit, dimensionless (X of the "initial speed" solution in units of
+        X'(ν_0) = 1 per rad); axes (direction, solution, mode, orbit) in the order of
+        :data:`DIRECTIONS` and :data:`SOLUTIONS`, modes 1…N, orbits 1…K. By name:
+        :meth:`envelope`.
+    end_states : ndarray, shape (K, 2 + 8N)
+        The state y = [θ (rad), θ', X (4N), X' (4N)] at the end of each orbit (layout of
+        :func:`initial_state`). By name: :meth:`end_amplitudes`.
+    tension_factor_min : ndarray, shape (K,)
+        min of the tension factor G(ν) over each orbit's step points, dimensionless.
+    integrator : str
+        "numba" or "numpy".
+    steps : int
+        Accepted plus rejected DOP853 steps.
+    rtol, atol : float
+        Integration tolerances (relative; absolute, in the units of y).
     """
 
-    first: FirstCut
     lambdas: np.ndarray
-    orbits: int
-    envelope: np.ndarray = field(repr=False)
+    envelopes: np.ndarray = field(repr=False)
     end_states: np.ndarray = field(repr=False)
     tension_factor_min: np.ndarray = field(repr=False)
     integrator: str
+    steps: int
     rtol: float
     atol: float
-    steps: int
+
+    @property
+    def n_modes(self) -> int:
+        """Number of transverse modes N."""
+        return int(self.lambdas.size)
+
+    @property
+    def orbits(self) -> int:
+        """Number of orbits K integrated."""
+        return int(self.envelopes.shape[-1])
+
+    def _axes(self, direction: str, solution: str | None, mode: int | None) -> tuple:
+        """Index of (direction, solution or both, mode − 1 or all) into the raw arrays."""
+        d = DIRECTIONS.index(check_choice("direction", direction, DIRECTIONS))
+        s = (
+            slice(None)
+            if solution is None
+            else SOLUTIONS.index(check_choice("solution", solution, SOLUTIONS))
+        )
+        k = slice(None) if mode is None else check_integer("mode", mode, 1, self.n_modes) - 1
+        return d, s, k
+
+    def envelope(self, direction: str, solution: str, mode: int | None = None) -> np.ndarray:
+        """max |X| per orbit of one direction and solution: shape (N, K), or (K,) for one mode.
+
+        Parameters
+        ----------
+        direction : {"out_of_plane", "in_plane"}
+        solution : {"initial_deviation", "initial_speed"}
+        mode : int, optional
+            Mode number, 1…N.
+        """
+        return self.envelopes[self._axes(direction, solution, mode)]
+
+    def end_amplitudes(self, direction: str, solution: str) -> np.ndarray:
+        """X at the end of each orbit for one direction and solution, shape (N, K)."""
+        d, s, _ = self._axes(direction, solution, None)
+        start = 2 + (2 * d + s) * self.n_modes
+        return self.end_states[:, start : start + self.n_modes].T
 
     @property
     def slack(self) -> bool:
@@ -417,19 +371,55 @@ class Stability:
         """Verdict of every envelope over the valid orbits, shape (2, 2, N); "invalid" if the
         tether went slack before ``MIN_VALID_ORBITS`` orbits."""
         if self.valid_orbits < MIN_VALID_ORBITS:
-            return np.full(self.envelope.shape[:-1], "invalid", dtype=object)
+            return np.full(self.envelopes.shape[:-1], "invalid", dtype=object)
         return self._per_envelope(verdict)
+
+    def growth(self, direction: str, solution: str | None = None, *, mode: int) -> float:
+        """Growth rate of one mode's envelope, e-folds per orbit over the valid orbits; the larger
+        of the two solutions' when ``solution`` is None."""
+        return max(self._judge(growth_rate, direction, solution, mode))
+
+    def verdict(self, direction: str, solution: str | None = None, *, mode: int) -> str:
+        """Verdict of one mode's envelope over the valid orbits; the worse of the two solutions'
+        (in the order of :data:`VERDICTS`) when ``solution`` is None."""
+        if self.valid_orbits < MIN_VALID_ORBITS:
+            return "invalid"
+        return max(self._judge(verdict, direction, solution, mode), key=VERDICTS.index)
+
+    def _judge(self, judge, direction: str, solution: str | None, mode: int) -> list:
+        """``judge`` of the chosen envelope (or of both solutions') over the valid orbits."""
+        chosen = np.atleast_2d(self.envelopes[self._axes(direction, solution, mode)])
+        return [judge(env[: self.valid_orbits]) for env in chosen]
 
     def _per_envelope(self, judge) -> np.ndarray:
         """``judge`` applied to every envelope over the valid orbits, shape (2, 2, N)."""
         valid = self.valid_orbits
-        out = np.empty(self.envelope.shape[:-1], dtype=object)
+        out = np.empty(self.envelopes.shape[:-1], dtype=object)
         for index in np.ndindex(out.shape):
-            out[index] = judge(self.envelope[index][:valid])
+            out[index] = judge(self.envelopes[index][:valid])
         return out
 
+
+@dataclass(frozen=True)
+class Stability(TimeEquations):
+    """Envelopes and verdicts of the transverse modes over K orbits after the first cut.
+
+    Attributes
+    ----------
+    first : FirstCut
+        The first cut (δ = 0 in the paper's procedure): G's orbit and the libration's start.
+    lambdas_source : str
+        Where λ_2…λ_N came from: "user" (given), or the method of
+        :func:`tether_num.modes.eigenvalues` that computed them; λ_1 = :data:`RIGID_LAMBDA`.
+
+    The other attributes and the accessors are those of :class:`TimeEquations`.
+    """
+
+    first: FirstCut
+    lambdas_source: str
+
     def to_dict(self) -> dict:
-        """JSON-ready {lambda, orbits, envelope, growth_per_orbit, verdict, slack, ...}."""
+        """JSON-ready {lambda, lambdas_source, orbits, envelope, growth_per_orbit, verdict, ...}."""
         growth, words = self.growth_per_orbit, self.verdicts
 
         def nested(values, leaf):
@@ -444,8 +434,9 @@ class Stability:
             "delta_deg": self.first.delta_deg,
             "e": self.first.e,
             "lambda": self.lambdas.tolist(),
+            "lambdas_source": self.lambdas_source,
             "orbits": self.orbits,
-            "envelope": nested(self.envelope, lambda a: a.tolist()),
+            "envelope": nested(self.envelopes, lambda a: a.tolist()),
             "growth_per_orbit": nested(growth, lambda a: a.tolist()),
             "verdict": nested(words, lambda a: list(a)),
             "slack": self.slack,
@@ -465,7 +456,7 @@ def integrate_time_equations(
     rtol: float = DEFAULT_RTOL,
     atol: float = DEFAULT_ATOL,
     integrator: str = "auto",
-) -> tuple:
+) -> TimeEquations:
     """Integrate Eq. 9 for given orbit, libration start and eigenvalues.
 
     Parameters
@@ -475,55 +466,54 @@ def integrate_time_equations(
     nu0_rad, theta0_rad, dtheta0 : float
         True anomaly (rad), libration angle (rad) and rate dθ/dν at the start.
     lambdas : sequence of float
-        Eigenvalues λ_1..λ_N (> 0).
+        Eigenvalues λ_1…λ_N (> 0), dimensionless.
     orbits : int
         Number of orbits K (≥ 1); an orbit is 2π of true anomaly.
     rtol, atol : float
-        DOP853 tolerances.
+        DOP853 tolerances, in (0, 1).
     integrator : {"auto", "numba", "numpy"}
-        "auto" uses numba when installed.
+        "auto" uses the compiled DOP853, or falls back to numpy (with a
+        :class:`~tether_num.errors.PerformanceWarning`, once) when numba cannot be imported.
 
     Returns
     -------
-    tuple
-        (envelope (2, 2, N, K), end states (K, 2 + 8N), min G per orbit (K,), integrator used,
-        steps).
+    TimeEquations
+
+    Raises
+    ------
+    ParameterError
+        For an argument out of range, or ``integrator="numba"`` without numba.
+    IntegrationError
+        If the step size collapses, the step budget runs out or the amplitudes overflow.
     """
-    lam = np.asarray(lambdas, dtype=float)
-    if lam.ndim != 1 or lam.size < 1 or not np.all(np.isfinite(lam)) or np.any(lam <= 0):
-        raise ParameterError(
-            f"lambdas must be one or more finite positive eigenvalues, got {lambdas!r}"
-        )
-    check_integer("orbits", orbits, 1)
-    if not 0.0 <= e < 1.0:
-        raise ParameterError(f"eccentricity e = {e!r} is out of range: allowed [0, 1)")
-    if not (0 < rtol < 1 and 0 < atol < 1):
-        raise ParameterError(f"tolerances rtol = {rtol!r}, atol = {atol!r} must lie in (0, 1)")
-    if integrator not in ("auto", "numba", "numpy"):
-        raise ParameterError(f"integrator = {integrator!r}: allowed 'auto', 'numba', 'numpy'")
+    e = check_eccentricity(e)
+    nu0_rad = check_number("nu0_rad", nu0_rad)
+    theta0_rad = check_number("theta0_rad", theta0_rad)
+    dtheta0 = check_number("dtheta0", dtheta0)
+    lam = np.array(
+        [check_number(f"lambdas[{k}]", v, 0.0, closed=False) for k, v in enumerate(lambdas)]
+    )
+    if lam.size < 1:
+        raise ParameterError("lambdas = [] is empty: give at least one eigenvalue")
+    orbits = check_integer("orbits", orbits, 1)
+    rtol = check_number("rtol", rtol, 0.0, 1.0, closed=False)
+    atol = check_number("atol", atol, 0.0, 1.0, closed=False)
+    integrator = check_choice("integrator", integrator, INTEGRATORS)
     march = _compiled() if integrator != "numpy" else None
     if integrator == "numba" and march is None:
-        raise ParameterError("integrator 'numba' needs numba: pip install 'tether-injection[fast]'")
+        raise ParameterError(
+            "integrator = 'numba' needs numba, which cannot be imported (a dependency of "
+            "tether-injection: reinstall the package)"
+        )
+    if integrator == "auto" and march is None:
+        _warn_numpy_fallback()
     n = lam.size
     cols, out_of_plane = _layout(lam)
     y0 = initial_state(theta0_rad, dtheta0, n)
     with np.errstate(all="ignore"):
         if march is not None:
             peaks, ends, tension_factor_min, steps = march(
-                float(nu0_rad),
-                y0,
-                float(e),
-                cols,
-                out_of_plane,
-                int(orbits),
-                float(rtol),
-                float(atol),
-                dop853.A[: dop853.N_STAGES, : dop853.N_STAGES],
-                dop853.B,
-                dop853.C[: dop853.N_STAGES],
-                dop853.E3,
-                dop853.E5,
-                int(orbits) * MAX_STEPS_PER_ORBIT,
+                nu0_rad, y0, e, cols, out_of_plane, orbits, rtol, atol, orbits * MAX_STEPS_PER_ORBIT
             )
             if steps < 0:
                 raise IntegrationError(
@@ -534,38 +524,84 @@ def integrate_time_equations(
             used = "numba"
         else:
             peaks, ends, tension_factor_min, steps = _march_numpy(
-                nu0_rad, y0, e, cols, out_of_plane, int(orbits), rtol, atol
+                nu0_rad, y0, e, cols, out_of_plane, orbits, rtol, atol
             )
             used = "numpy"
     if not (np.all(np.isfinite(peaks)) and np.all(np.isfinite(ends))):
         raise IntegrationError("time equations: the solution overflowed (non-finite amplitudes)")
-    envelope = peaks.T.reshape(2, 2, n, int(orbits))
-    return envelope, ends, tension_factor_min, used, int(steps)
+    return TimeEquations(
+        lambdas=lam,
+        envelopes=peaks.T.reshape(len(DIRECTIONS), len(SOLUTIONS), n, orbits),
+        end_states=ends,
+        tension_factor_min=tension_factor_min,
+        integrator=used,
+        steps=int(steps),
+        rtol=rtol,
+        atol=atol,
+    )
+
+
+def check_lambdas(lambdas: Sequence[float]) -> np.ndarray:
+    """User-given eigenvalues λ_2…λ_N, checked: finite, > 1 and strictly increasing.
+
+    Parameters
+    ----------
+    lambdas : sequence of float
+        λ_2…λ_N, dimensionless, as in the paper's Table 1 (λ_1 = 1 is not given).
+
+    Returns
+    -------
+    ndarray, shape (N − 1,)
+
+    Raises
+    ------
+    ParameterError
+        If there is none, or one is not a finite number > 1, or they do not increase strictly.
+    """
+    values = np.array(
+        [
+            check_number(f"lambdas[{k}] (lambda_{k + 2})", v, RIGID_LAMBDA, closed=False)
+            for k, v in enumerate(lambdas)
+        ]
+    )
+    if values.size < 1:
+        raise ParameterError("lambdas = [] is empty: give lambda_2...lambda_N (at least one)")
+    if np.any(np.diff(values) <= 0.0):
+        raise ParameterError(
+            f"lambdas = {values.tolist()!r} are not strictly increasing: give lambda_2 < "
+            "lambda_3 < ... in order"
+        )
+    return values
 
 
 def stability(
     system: TetherSystem,
     theta_m_deg: float,
     orbits: int = 100,
-    n_modes: int = 6,
+    n_modes: int | None = None,
     delta_deg: float = 0.0,
     rtol: float = DEFAULT_RTOL,
     atol: float = DEFAULT_ATOL,
     integrator: str = "auto",
     eigen_method: str = "spectral",
+    lambdas: Sequence[float] | None = None,
 ) -> Stability:
-    """Envelopes and verdicts of the first ``n_modes`` transverse modes after the first cut.
+    """Envelopes and verdicts of the first N transverse modes after the first cut.
+
+    Mode 1 is the rigid rotation, λ_1 = :data:`RIGID_LAMBDA` exactly; λ_2…λ_N are computed by
+    :func:`tether_num.modes.eigenvalues` or given in ``lambdas``.
 
     Parameters
     ----------
     system : TetherSystem
-        The tethered system (ρL > 0).
+        The tethered system (ρL > 0 for computed eigenvalues).
     theta_m_deg : float
         Libration amplitude before the first cut, degrees, in [0, 90).
     orbits : int
         Number of orbits of G to follow (≥ 1).
-    n_modes : int
-        Number of transverse modes N (≥ 1).
+    n_modes : int, optional
+        Number of transverse modes N (≥ 1); default :data:`DEFAULT_MODES`, or len(lambdas) + 1
+        with ``lambdas``, which it must then equal.
     delta_deg : float
         Libration angle at the first cut, degrees (the paper's procedure: 0).
     rtol, atol : float
@@ -573,31 +609,45 @@ def stability(
     integrator : {"auto", "numba", "numpy"}
         Compiled DOP853 (numba) or scipy's solve_ivp with a numpy right-hand side.
     eigen_method : str
-        Method of :func:`tether_num.modes.eigenvalues` for λ_1..λ_N.
+        Method of :func:`tether_num.modes.eigenvalues` for λ_2…λ_N (unused with ``lambdas``).
+    lambdas : sequence of float, optional
+        λ_2…λ_N to use instead of computed ones (as the paper's Table 1 lists them): finite,
+        > 1, strictly increasing (:func:`check_lambdas`).
 
     Returns
     -------
     Stability
-        Flagged (``slack``) with a ValidityWarning if the tether goes slack during the run.
+        Flagged (``slack``) with a ValidityWarning if the tether goes slack during the run;
+        ``lambdas_source`` says where the eigenvalues came from.
     """
     from .modes import eigenvalues
 
     first = first_cut(system, theta_m_deg, delta_deg)
-    lambdas = np.asarray(eigenvalues(system, n_modes, method=eigen_method).lambdas, dtype=float)
-    envelope, ends, tension_factor_min, used, steps = integrate_time_equations(
+    if lambdas is None:
+        computed = eigenvalues(
+            system, DEFAULT_MODES if n_modes is None else n_modes, method=eigen_method
+        )
+        higher, source = np.asarray(computed.lambdas[1:], dtype=float), computed.method
+    else:
+        higher, source = check_lambdas(lambdas), "user"
+        if n_modes is not None and check_integer("n_modes", n_modes, 1) != higher.size + 1:
+            raise ParameterError(
+                f"n_modes = {n_modes!r} disagrees with lambdas: {higher.size} eigenvalues "
+                f"lambda_2...lambda_{higher.size + 1} given, so n_modes = {higher.size + 1} "
+                "(or leave it out)"
+            )
+    equations = integrate_time_equations(
         first.e,
         first.nu_i_rad,
         first.theta0_rad,
         first.dtheta0,
-        lambdas,
+        np.concatenate(([RIGID_LAMBDA], higher)),
         orbits,
         rtol,
         atol,
         integrator,
     )
-    result = Stability(
-        first, lambdas, int(orbits), envelope, ends, tension_factor_min, used, rtol, atol, steps
-    )
+    result = Stability(**vars(equations), first=first, lambdas_source=source)
     if result.slack:
         warnings.warn(
             f"the tether goes slack (G <= 0) in orbit {result.valid_orbits + 1} at "
@@ -682,7 +732,6 @@ def stability_table(results: Sequence[Stability]) -> tuple[list[str], list[list]
             header += [f"{d}_{s}", f"{d}_{s}_max_growth"]
     rows = []
     for r in results:
-        words, growth = r.verdicts, r.growth_per_orbit
         row = [
             r.first.system.end_mass_kg,
             r.first.theta_m_deg,
@@ -690,11 +739,12 @@ def stability_table(results: Sequence[Stability]) -> tuple[list[str], list[list]
             r.slack,
             r.valid_orbits,
         ]
-        for i in range(2):
-            for j in range(2):
+        modes = range(1, r.n_modes + 1)
+        for d in DIRECTIONS:
+            for s in SOLUTIONS:
                 row += [
-                    "".join(VERDICT_CODES[w] for w in words[i, j]),
-                    round(float(np.max(growth[i, j].astype(float))), 5),
+                    "".join(VERDICT_CODES[r.verdict(d, s, mode=k)] for k in modes),
+                    round(max(r.growth(d, s, mode=k) for k in modes), 5),
                 ]
         rows.append(row)
     return header, rows
