@@ -1,6 +1,5 @@
 import csv
 import math
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -17,6 +16,7 @@ from tether_num.paper import (
     paper_item,
     reproduce,
 )
+from tether_num.stability import TimeEquations
 
 
 def read_csv(path):
@@ -157,10 +157,15 @@ def test_claims_say_when_the_base_system_is_not_the_papers(tmp_path, monkeypatch
     """claims.md on a stand-in grid (the real sweep takes minutes): the note, and the label."""
     from tether_num.paper import claims
 
-    case = SimpleNamespace(
-        verdicts=np.full((2, 2, 6), "bounded"),
-        envelope=np.ones((2, 2, 6, STABILITY_ORBITS)),
-        growth_per_orbit=np.zeros((2, 2, 6)),
+    case = TimeEquations(
+        lambdas=np.arange(1.0, 7.0),
+        envelopes=np.ones((2, 2, 6, STABILITY_ORBITS)),
+        end_states=np.zeros((STABILITY_ORBITS, 2 + 8 * 6)),
+        tension_factor_min=np.ones(STABILITY_ORBITS),
+        integrator="numpy",
+        steps=0,
+        rtol=1e-10,
+        atol=1e-12,
     )
 
     def grid(base):

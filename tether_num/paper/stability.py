@@ -49,8 +49,6 @@ def _envelope_figure(
     panels: list[tuple[float, str, str, int]],
 ) -> list[Path]:
     """Envelopes vs orbit for every θ_M, one panel per (m, direction, solution, mode)."""
-    from ..stability import DIRECTIONS, SOLUTIONS
-
     grid = _stability_grid(system)
     fig, axes = new_figure(len(panels), 1, sharex=True, figsize=(7.0, 2.6 * len(panels)))
     axes = np.atleast_1d(axes)
@@ -58,9 +56,8 @@ def _envelope_figure(
     columns: dict[str, np.ndarray] = {"orbit": orbits}
     cmap = __import__("matplotlib").colormaps["viridis"]
     for ax, (m, direction, solution, mode) in zip(axes, panels):
-        d, s = DIRECTIONS.index(direction), SOLUTIONS.index(solution)
         for k, theta in enumerate(STABILITY_THETA_M_DEG):
-            env = grid[(m, theta)].envelope[d, s, mode - 1]
+            env = grid[(m, theta)].envelope(direction, solution, mode)
             ax.semilogy(
                 orbits,
                 env,
@@ -122,22 +119,21 @@ def stability_map(out: Path, system: TetherSystem) -> list[Path]:
     """Verdicts (worse of the two fundamental solutions) per direction and mode on m × θ_M."""
     from matplotlib.colors import ListedColormap
 
-    from ..stability import DIRECTIONS, stability_table
+    from ..stability import DIRECTIONS, VERDICTS, stability_table
 
     grid = _stability_grid(system)
-    rank = {"bounded": 0, "secular": 1, "unbounded": 2, "invalid": 3}
     masses, thetas = STABILITY_MASSES_KG, STABILITY_THETA_M_DEG
     fig, axes = new_figure(2, 6, sharex=True, sharey=True, figsize=(13.0, 5.0))
     cmap = ListedColormap(["#4daf4a", "#ffcc33", "#e41a1c", "#999999"])
     for d, direction in enumerate(DIRECTIONS):
-        for mode in range(6):
+        for mode in range(1, 7):
             worst = np.array(
                 [
-                    [max(rank[w] for w in grid[(m, t)].verdicts[d, :, mode]) for t in thetas]
+                    [VERDICTS.index(grid[(m, t)].verdict(direction, mode=mode)) for t in thetas]
                     for m in masses
                 ]
             )
-            ax = axes[d, mode]
+            ax = axes[d, mode - 1]
             ax.imshow(
                 worst,
                 cmap=cmap,
@@ -148,7 +144,7 @@ def stability_map(out: Path, system: TetherSystem) -> list[Path]:
                 extent=(thetas[0] - 0.5, thetas[-1] + 0.5, -0.5, len(masses) - 0.5),
             )
             ax.set_yticks(range(len(masses)), [f"{m:g}" for m in masses])
-            ax.set_title(f"{direction.replace('_', '-')}, mode {mode + 1}", fontsize=8)
+            ax.set_title(f"{direction.replace('_', '-')}, mode {mode}", fontsize=8)
         axes[d, 0].set_ylabel("m (kg)")
     for ax in axes[-1]:
         ax.set_xlabel("θ_M (deg)")
