@@ -13,10 +13,11 @@ import json
 import math
 import sys
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from contextlib import nullcontext
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, NoReturn
 
 from .errors import TetherError, ValidityWarning
 from .system import SEDSAT, TetherSystem
@@ -27,7 +28,7 @@ EXIT_USAGE = 2
 class _Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line and exit status 2."""
 
-    def error(self, message: str) -> None:  # noqa: D401 - argparse API
+    def error(self, message: str) -> NoReturn:  # noqa: D401 - argparse API
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
 
 
@@ -164,7 +165,7 @@ def parse_lambdas(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 
-def _format_table(rows: list[tuple[str, float, str]]) -> str:
+def _format_table(rows: Sequence[tuple[str, Any, str]]) -> str:
     width = max(len(name) for name, _, _ in rows)
     return "\n".join(f"  {name:<{width}}  {value:>14.8g} {unit}" for name, value, unit in rows)
 
@@ -603,9 +604,10 @@ def _configure_eigen(p: argparse.ArgumentParser) -> None:
 
 
 def _run_eigen(args: argparse.Namespace) -> tuple[dict, str]:
-    from .modes import eigenfunctions, eigenvalues
+    from .modes import Eigenfunctions, Eigenmodes, eigenfunctions, eigenvalues
 
     system = system_from_args(args)
+    result: Eigenmodes | Eigenfunctions
     if args.eigenfunctions is None:
         result = modes = eigenvalues(system, args.modes, args.method, order=args.order)
     else:

@@ -264,7 +264,7 @@ def one_cut(system: TetherSystem, theta_m_deg: float = 60.0, delta_deg: float = 
     return _orbit(elements(r, v), "the satellite after a single cut")
 
 
-def libration_rhs(nu: float, y: np.ndarray, e: float) -> np.ndarray:
+def libration_rhs(nu: float | np.ndarray, y: np.ndarray, e: float | np.ndarray) -> np.ndarray:
     """Right-hand side of Eq. 2 as a first-order system in true anomaly.
 
     (1 + e cos ν) θ'' − 2 e sin ν (1 + θ') + 3 sin θ cos θ = 0,  y = (θ, θ').

@@ -34,6 +34,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, minimize
 
+from ._results import jsonable
 from .atmosphere import Atmosphere, ExponentialAtmosphere
 from .errors import IntegrationError, ParameterError
 from .injection import (
@@ -192,9 +193,9 @@ class CutScan:
         valid."""
         return {
             "nu_c_deg": self.nu_c_deg.tolist(),
-            "h_ps_km": self.second.h_ps_km.tolist(),
-            "h_as_km": self.second.h_as_km.tolist(),
-            "e_s": self.second.e_s.tolist(),
+            "h_ps_km": jsonable(self.second.h_ps_km),
+            "h_as_km": jsonable(self.second.h_as_km),
+            "e_s": jsonable(self.second.e_s),
             "lifetime_days": np.asarray(self.lifetime.lifetime_days).tolist(),
             "tension_factor_min": np.asarray(self.slack.tension_factor_min).tolist(),
             "valid": np.asarray(self.lifetime.valid).tolist(),
@@ -358,7 +359,7 @@ class _Problem:
         f = -np.log(np.maximum(life, 1.0) / REFERENCE_LIFETIME_S)
         if not tension:
             return f, math.inf
-        slack = slack_check(lib, np.radians(nu_c_deg)).tension_factor_min
+        slack = np.asarray(slack_check(lib, np.radians(nu_c_deg)).tension_factor_min)
         return f + TENSION_PENALTY * np.minimum(slack, 0.0) ** 2, float(slack[0])
 
     def __call__(self, y: np.ndarray) -> tuple[float, np.ndarray]:
@@ -472,7 +473,7 @@ def _restore_tension(system: TetherSystem, theta_m: float, delta: float, nu_c: f
 
     def margin(theta: float) -> float:
         lib = libration(first_cut(system, theta, delta), nu_c)
-        return slack_check(lib, math.radians(nu_c)).tension_factor_min - TAUT_MARGIN
+        return float(slack_check(lib, math.radians(nu_c)).tension_factor_min) - TAUT_MARGIN
 
     low = theta_m
     while margin(low) <= 0:

@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache, partial
 
 import numpy as np
+from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 
 from ._core import compilable
@@ -451,7 +452,7 @@ def integrate_time_equations(
     nu0_rad: float,
     theta0_rad: float,
     dtheta0: float,
-    lambdas: Sequence[float],
+    lambdas: ArrayLike,
     orbits: int = 100,
     rtol: float = DEFAULT_RTOL,
     atol: float = DEFAULT_ATOL,
@@ -490,8 +491,13 @@ def integrate_time_equations(
     nu0_rad = check_number("nu0_rad", nu0_rad)
     theta0_rad = check_number("theta0_rad", theta0_rad)
     dtheta0 = check_number("dtheta0", dtheta0)
+    given = np.asarray(lambdas, dtype=object)
+    if given.ndim != 1:
+        raise ParameterError(
+            f"lambdas has shape {given.shape}: allowed a one-dimensional sequence of eigenvalues"
+        )
     lam = np.array(
-        [check_number(f"lambdas[{k}]", v, 0.0, closed=False) for k, v in enumerate(lambdas)]
+        [check_number(f"lambdas[{k}]", v, 0.0, closed=False) for k, v in enumerate(given)]
     )
     if lam.size < 1:
         raise ParameterError("lambdas = [] is empty: give at least one eigenvalue")
@@ -732,7 +738,7 @@ def stability_table(results: Sequence[Stability]) -> tuple[list[str], list[list]
             header += [f"{d}_{s}", f"{d}_{s}_max_growth"]
     rows = []
     for r in results:
-        row = [
+        row: list = [
             r.first.system.end_mass_kg,
             r.first.theta_m_deg,
             round(r.first.e, 8),

@@ -121,7 +121,7 @@ def tension_factor_from_kappa(theta_rad, dtheta, kappa):
 
 def libration_tension_factor(lib: Libration, nu_rad: ArrayLike) -> NDArray[np.float64]:
     """G(ν) along an integrated libration, at true anomalies ν (rad) inside its span."""
-    theta, dtheta = lib.state(nu_rad)
+    theta, dtheta = lib.state(np.asarray(nu_rad, dtype=float))
     return tension_factor(theta, dtheta, lib.first.e, nu_rad)
 
 
