@@ -22,7 +22,7 @@ from tether_num import SEDSAT, ValidityWarning
 from tether_num import optimize as optimize_module
 from tether_num.injection import first_cut, libration, second_cut
 from tether_num.lifetime import king_hele
-from tether_num.optimize import DIFFERENCE_STEP, optimize, scan_masses, sweep
+from tether_num.optimize import DIFFERENCE_STEP, optimize, optimize_masses, scan_masses
 
 FIG8_MASSES = (0.0, 1.0, 3.0, 5.0, 10.0, 15.0, 32.0)
 FIG45_MASSES = [float(m) for m in range(41)]
@@ -90,8 +90,8 @@ def bench_fig8(points, baseline_points):
 
 def bench_fig45(workers, baseline_masses):
     with ProcessPoolExecutor(workers) as pool:
-        sweep([0.0], executor=pool, progress=False)  # start the workers
-        t_fast, optima = timed(lambda: sweep(FIG45_MASSES, executor=pool, progress=False))
+        optimize_masses([0.0], executor=pool, progress=False)  # start the workers
+        t_fast, optima = timed(lambda: optimize_masses(FIG45_MASSES, executor=pool, progress=False))
     subset = FIG45_MASSES[:: math.ceil(len(FIG45_MASSES) / baseline_masses)][:baseline_masses]
     t_base, slow = timed(lambda: [per_point_optimum(m) for m in subset])
     t_base *= len(FIG45_MASSES) / len(subset)

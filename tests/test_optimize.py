@@ -10,7 +10,7 @@ from tether_num.cli import main
 from tether_num.errors import ParameterError
 from tether_num.injection import first_cut, libration, one_cut
 from tether_num.lifetime import king_hele
-from tether_num.optimize import apogee_windows, librations, nu_c_scan, optimize, sweep
+from tether_num.optimize import apogee_windows, librations, nu_c_scan, optimize, optimize_masses
 from tether_num.paper import reproduce
 from tether_num.sweep import parallel_map
 
@@ -134,7 +134,7 @@ def test_bad_optimizer_input(kwargs, fragment):
 def test_sweep_on_an_executor_matches_serial_calls():
     masses = [0.0, 3.0]
     with ThreadPoolExecutor(2) as pool:
-        swept = sweep(masses, reduced=True, executor=pool, progress=False)
+        swept = optimize_masses(masses, reduced=True, executor=pool, progress=False)
     for m, result in zip(masses, swept):
         alone = optimize(SEDSAT.replace(end_mass_kg=m), reduced=True)
         assert result.system.end_mass_kg == m

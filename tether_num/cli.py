@@ -548,11 +548,11 @@ def _configure_optimize(p: argparse.ArgumentParser) -> None:
 
 
 def _run_optimize(args: argparse.Namespace) -> tuple[dict, str]:
-    from .optimize import sweep
+    from .optimize import optimize_masses
 
     system = system_from_args(args)
     with case_executor(args, len(args.m)) as pool:
-        optima = sweep(
+        optima = optimize_masses(
             args.m,
             system,
             args.orbits,

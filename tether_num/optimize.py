@@ -524,7 +524,7 @@ def _optimum_for_mass(
     return optimize(system.replace(end_mass_kg=end_mass_kg), orbits, start_deg, reduced)
 
 
-def sweep(
+def optimize_masses(
     masses_kg: Iterable[float],
     system: TetherSystem = SEDSAT,
     orbits: int = 2,

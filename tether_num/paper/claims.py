@@ -13,7 +13,13 @@ import numpy as np
 
 from ..system import SEDSAT, TetherSystem
 from .registry import paper_item, system_label
-from .stability import STABILITY_MASSES_KG, STABILITY_ORBITS, STABILITY_THETA_M_DEG, _stability_grid
+from .stability import (
+    STABILITY_MASSES_KG,
+    STABILITY_ORBITS,
+    STABILITY_THETA_M_DEG,
+    _printed_stability_grid,
+    _stability_grid,
+)
 
 PAPER_UNSTABLE_MODES = {
     0.0: {("in_plane", 2), ("in_plane", 3), ("in_plane", 4)},
@@ -39,6 +45,22 @@ def _unstable_modes(grid: dict, m: float) -> dict[tuple[str, int], list[float]]:
     return found
 
 
+PERSISTENT_SHARE = 0.5
+"""A mode is *persistently* unstable at an end mass if it is unbounded at more than this share of
+the sweep's θ_M (a resonance confined to one or two amplitudes is not)."""
+
+
+def _persistent(found: dict[tuple[str, int], list[float]]) -> set[tuple[str, int]]:
+    """The modes of :func:`_unstable_modes` that are unbounded at most amplitudes of the sweep."""
+    least = PERSISTENT_SHARE * len(STABILITY_THETA_M_DEG)
+    return {mode for mode, thetas in found.items() if len(thetas) > least}
+
+
+def judge(paper: set, ours: set) -> str:
+    """ "agrees" if the sets are equal, "partly" if they overlap, "differs" otherwise."""
+    return "agrees" if paper == ours else "partly" if paper & ours else "differs"
+
+
 def _describe(modes) -> str:
     return ", ".join(f"{d.replace('_', '-')} {k}" for d, k in sorted(modes)) or "none"
 
@@ -61,10 +83,6 @@ def claims(out: Path, system: TetherSystem) -> list[Path]:
     grid = _stability_grid(system)
     thetas = STABILITY_THETA_M_DEG
     rows: list[tuple[str, str, str]] = []
-
-    def judge(paper: set, ours: set) -> str:
-        return "agrees" if paper == ours else "partly" if paper & ours else "differs"
-
     first = [grid[(0.0, t)].verdict("in_plane", "initial_speed", mode=1) for t in thetas]
     first_deviation = {
         grid[(0.0, t)].verdict("in_plane", "initial_deviation", mode=1) for t in thetas
@@ -175,6 +193,120 @@ def claims(out: Path, system: TetherSystem) -> list[Path]:
         "|---|---|---|",
     ]
     lines += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    lines += [""] + (
+        _printed_table_sections(system)
+        if system.replace(end_mass_kg=SEDSAT.end_mass_kg) == SEDSAT
+        else [
+            "## The paper's printed Table 1",
+            "",
+            "Not evaluated: the printed eigenvalues belong to SEDSAT, not to this base system.",
+        ]
+    )
     path = out / "claims.md"
     path.write_text("\n".join(lines) + "\n")
     return [path]
+
+
+def _printed_table_sections(system: TetherSystem) -> list[str]:
+    """claims.md's sections on Table 1: the printed eigenvalues against the model's, what explains
+    the rows with an end mass, and the stability statements re-run with the printed eigenvalues."""
+    from ..reference import end_mass_law, is_truncated, table1_comparison, table1_hypotheses
+
+    comparison = table1_comparison(system)
+    rel = comparison.relative_difference
+    free = comparison.masses_kg.index(0.0)
+    loaded = [i for i, m in enumerate(comparison.masses_kg) if m > 0]
+    truncated = all(
+        is_truncated(v, p) for v, p in zip(comparison.model[free], comparison.printed[free])
+    )
+    law = end_mass_law(system)
+    outliers = [r for r in law.rows() if not r["fitted"]]
+    hypotheses = {h.name: h for h in table1_hypotheses(system)}
+    fitted_rows = [r for r in law.rows() if r["fitted"]]
+    best_change = min(
+        (h for h in hypotheses.values() if not h.parameters and h.name != "model"),
+        key=lambda h: h.max_misfit(),
+    )
+    lines = [
+        "## The paper's printed Table 1",
+        "",
+        "| statement | this computation | |",
+        "|---|---|---|",
+        (
+            "| Table 1, m = 0: λ_2…λ_6 = "
+            f"{', '.join(f'{v:g}' for v in comparison.printed[free])} | model "
+            f"{', '.join(f'{v:.4f}' for v in comparison.model[free])}; every model value lies "
+            f"within one unit of the last printed digit above the printed one (the digits are "
+            f"cut, not rounded): {truncated} | {'agrees' if truncated else 'differs'} |"
+        ),
+        (
+            "| Table 1, rows with an end mass (m = "
+            f"{', '.join(f'{comparison.masses_kg[i]:g}' for i in loaded)} kg) | the printed "
+            f"values exceed the model's by {100 * -rel[loaded].max():.1f}–"
+            f"{100 * -rel[loaded].min():.1f} %; each row is the model at an effective end mass "
+            f"m_eff = {law.slope:.4f} m + {law.offset_kg:.3f} kg (residual ≤ "
+            f"{max(abs(r['residual_kg']) for r in fitted_rows):.3f} kg over the fitted rows)"
+            + "".join(
+                f", except m = {r['m_kg']:g} kg, which is the model at m_eff = "
+                f"{r['m_eff_kg']:.2f} kg, i.e. the law's m = {r['implied_m_kg']:.2f} kg"
+                for r in outliers
+            )
+            + f"; no change of the model's equations tried fits (best: "
+            f"{best_change.description}, misfit {100 * best_change.max_misfit():.0f} %) | "
+            "differs |"
+        ),
+        "",
+        "The analysis is `tether_num.reference` (see docs/table1.md in the repository).",
+        "",
+    ]
+    return lines + _printed_stability_section(system)
+
+
+def _printed_stability_section(system: TetherSystem) -> list[str]:
+    """Per end mass: the modes the paper reports growing, against the sweep with the model's and
+    with the printed eigenvalues (persistent instabilities, then every unbounded mode)."""
+    model, printed = _stability_grid(system), _printed_stability_grid(system)
+    lines = [
+        "## The stability statements with the paper's printed eigenvalues",
+        "",
+        "The same sweep run twice: with the model's λ_2…λ_6 and with the printed ones (λ_1 = 1). "
+        f"*Persistent*: unbounded at more than {PERSISTENT_SHARE:.0%} of the "
+        f"{len(STABILITY_THETA_M_DEG)} θ_M.",
+        "",
+        "| m (kg) | the paper reports growing | model λ: persistent | printed λ: persistent "
+        "| model λ: all unbounded | printed λ: all unbounded |",
+        "|---|---|---|---|---|---|",
+    ]
+    score: dict[str, list[str]] = {"model": [], "printed": []}
+    for m in STABILITY_MASSES_KG:
+        paper = PAPER_UNSTABLE_MODES[m]
+        found = {"model": _unstable_modes(model, m), "printed": _unstable_modes(printed, m)}
+        persistent = {k: _persistent(v) for k, v in found.items()}
+        for k in score:
+            score[k].append(judge(paper, persistent[k]))
+        lines.append(
+            f"| {m:g} | {_describe(paper)} | {_describe(persistent['model'])} "
+            f"({score['model'][-1]}) | {_describe(persistent['printed'])} "
+            f"({score['printed'][-1]}) | {_describe(set(found['model']))} | "
+            f"{_describe(set(found['printed']))} |"
+        )
+    counts = {k: {w: v.count(w) for w in ("agrees", "partly", "differs")} for k, v in score.items()}
+    changed = [
+        f"{m:g} kg ({a} → {b})"
+        for m, a, b in zip(STABILITY_MASSES_KG, score["model"], score["printed"])
+        if a != b
+    ]
+    lines += [
+        "",
+        "Against the paper's lists, the persistent instabilities agree / partly agree / differ "
+        f"at {counts['model']['agrees']} / {counts['model']['partly']} / "
+        f"{counts['model']['differs']} masses with the model's eigenvalues and "
+        f"{counts['printed']['agrees']} / {counts['printed']['partly']} / "
+        f"{counts['printed']['differs']} with the printed ones"
+        + (
+            f"; the printed eigenvalues change the verdict at {', '.join(changed)}."
+            if changed
+            else "; the printed eigenvalues change no verdict."
+        ),
+    ]
+    return lines

@@ -31,10 +31,10 @@ def _optima(system: TetherSystem) -> tuple:
     computed once per system."""
     from concurrent.futures import ProcessPoolExecutor
 
-    from ..optimize import sweep
+    from ..optimize import optimize_masses
 
     with ProcessPoolExecutor() as pool:
-        return tuple(sweep(LIFETIME_MASSES_KG, system, executor=pool, progress=False))
+        return tuple(optimize_masses(LIFETIME_MASSES_KG, system, executor=pool, progress=False))
 
 
 @lru_cache(maxsize=1)

@@ -41,6 +41,32 @@ def _stability_grid(system: TetherSystem) -> dict:
     return {(r.first.system.end_mass_kg, r.first.theta_m_deg): r for r in results}
 
 
+@lru_cache(maxsize=1)
+def _printed_stability_grid(system: TetherSystem) -> dict:
+    """The same sweep with the eigenvalues printed in the paper's Table 1 instead of the model's:
+    λ_1 = 1 and, for each end mass, that row's λ_2…λ_6 (the printed table has every mass of the
+    sweep). By (m, θ_M)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ..reference import printed_table1
+    from ..stability import stability_sweep
+
+    table = printed_table1()
+    results = []
+    with ProcessPoolExecutor() as pool:
+        for m in STABILITY_MASSES_KG:
+            results += stability_sweep(
+                system,
+                [m],
+                STABILITY_THETA_M_DEG,
+                executor=pool,
+                orbits=STABILITY_ORBITS,
+                lambdas=table.row(m),
+                progress=False,
+            )
+    return {(r.first.system.end_mass_kg, r.first.theta_m_deg): r for r in results}
+
+
 def _envelope_figure(
     out: Path,
     system: TetherSystem,
