@@ -11,7 +11,7 @@ rotating atmosphere, with the drag parameter
 * :func:`decay` — the orbit-averaged Gauss equations integrated numerically until the perigee falls
   to a re-entry height: any eccentricity (e < 1), any atmosphere (height-dependent H). With
   means ⟨·⟩ over the eccentric anomaly E (weight dE), r = a(1 − e cos E) and
-  q = (1 + e cos E)/(1 − e cos E),
+  q = (1 + e cos E)/(1 − e cos E), ::
 
       da/dt = −δ_a sqrt(μ a) ⟨ρ (1 + e cos E) q^{1/2}⟩
       de/dt = −δ_a (1 − e²) sqrt(μ/a) ⟨ρ cos E q^{1/2}⟩.

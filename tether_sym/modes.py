@@ -447,7 +447,7 @@ def exact_series(mode: int, order: int = EIGENVALUE_ORDER) -> ExactSeries:
 
     Ψ = P_ν(−x) = Σ a_m x^m about x = 0 has a_{m+2}/a_m = (m(m+1) − 2λ)/((m+1)(m+2)), so with
     E(h) = Σ_even (m − λ) (a_m/a_0) h^m and O(h) = Σ_odd (m − λ) (a_m/a_1) h^m the boundary form at S is
-    h Ψ_x(h) − λ Ψ(h) = a_0 E(h) + a_1 O(h): it vanishes when r(ν) = P_ν(0)/P_ν'(0) = O(h)/E(h). Here
+    h Ψ_x(h) − λ Ψ(h) = a_0 E(h) + a_1 O(h): it vanishes when r(ν) = P_ν(0)/P_ν'(0) = O(h)/E(h). Here ::
 
         r(ν) = ½ cot(πν/2) [Γ((ν+1)/2)/Γ(ν/2+1)]²,
         a_1 = −P_ν'(0) = −2 sin(πν/2) Γ(ν/2+1)/(√π Γ((ν+1)/2)).
