@@ -218,6 +218,43 @@ def keep_abbreviations_in_summaries(app: Sphinx, config) -> None:
     autosummary.WELL_KNOWN_ABBREVIATIONS = known + extra
 
 
+# --- long values -------------------------------------------------------------------------------
+
+
+class LongValues:
+    """``name in LongValues()``: the module attribute ``name`` has a repr too long to print.
+
+    The API template (``_templates/autosummary/module.rst``) documents such an attribute (a
+    registry, a table) without its value. Equal to every other instance, so that Sphinx does
+    not see a changed configuration on each build.
+    """
+
+    limit = 120
+
+    def __contains__(self, name: str) -> bool:
+        import importlib
+
+        module, _, attribute = name.rpartition(".")
+        try:
+            value = getattr(importlib.import_module(module), attribute)
+        except (ImportError, AttributeError):
+            return False
+        return len(repr(value)) > self.limit
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, LongValues)
+
+    def __hash__(self) -> int:
+        return hash(LongValues)
+
+    def __repr__(self) -> str:
+        return "LongValues()"
+
+
+def add_template_context(app: Sphinx, config) -> None:
+    config.autosummary_context = {**config.autosummary_context, "long_values": LongValues()}
+
+
 # --- optional pages -----------------------------------------------------------------------------
 
 
@@ -242,6 +279,7 @@ def setup(app: Sphinx) -> dict:
     app.add_config_value("tether_abbreviations", ["Eq.", "Eqs.", "Fig.", "Figs."], "env")
     app.add_transform(AbsoluteValueBars)
     app.connect("config-inited", keep_abbreviations_in_summaries)
+    app.connect("config-inited", add_template_context)
     app.connect("builder-inited", copy_notebooks)
     app.connect("builder-inited", build_gallery)
     app.connect("source-read", drop_missing_pages)
