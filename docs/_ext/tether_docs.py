@@ -67,11 +67,17 @@ def copy_notebooks(app: Sphinx) -> None:
 # --- gallery ------------------------------------------------------------------------------------
 
 
-def gallery_names(registry) -> list[str]:
-    """The items chosen by ``TETHER_DOCS_GALLERY``, in registry order (default: all)."""
+def gallery_names(registry, order=None) -> list[str]:
+    """The items chosen by ``TETHER_DOCS_GALLERY`` (default: all), in the paper's ``order``.
+
+    ``order`` is the package's listing order (``tether_num.paper.ORDER`` where it exists);
+    items missing from it follow in registry order.
+    """
+    ordered = [n for n in (order or ()) if n in registry]
+    ordered += [n for n in registry if n not in ordered]
     value = os.environ.get(GALLERY_ENV, "all").strip()
     if value in ("", "all"):
-        return list(registry)
+        return ordered
     if value == "none":
         return []
     chosen = [n.strip() for n in value.split(",") if n.strip()]
@@ -79,9 +85,9 @@ def gallery_names(registry) -> list[str]:
     if unknown:
         raise ConfigError(
             f"{GALLERY_ENV}: unknown paper item(s) {', '.join(unknown)}; "
-            f"known: {', '.join(registry)}"
+            f"known: {', '.join(ordered)}"
         )
-    return [n for n in registry if n in chosen]
+    return [n for n in ordered if n in chosen]
 
 
 def sources_mtime(root: Path) -> float:
@@ -131,6 +137,7 @@ def item_section(name: str, title: str, files: list[str]) -> list[str]:
 
 def build_gallery(app: Sphinx) -> None:
     """Regenerate the chosen paper items where needed and write ``gallery/index.md``."""
+    from tether_num import paper
     from tether_num.paper import REGISTRY, reproduce
 
     root = Path(app.config.tether_repo_root)
@@ -140,7 +147,7 @@ def build_gallery(app: Sphinx) -> None:
     manifest_path = files_dir / MANIFEST
     manifest = json.loads(manifest_path.read_text()) if manifest_path.exists() else {}
 
-    names = gallery_names(REGISTRY)
+    names = gallery_names(REGISTRY, getattr(paper, "ORDER", None))
     force = os.environ.get(REGENERATE_ENV, "") not in ("", "0")
     newest = sources_mtime(root)
     for name in names:
