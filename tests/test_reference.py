@@ -197,3 +197,35 @@ def test_printed_sign_of_sigma_eq2_is_negative():
 def test_bad_arguments(call):
     with pytest.raises(ParameterError):
         call()
+
+
+def test_cli_table1_json_carries_the_comparison_and_the_law(capsys):
+    from tether_num.cli import main
+
+    assert main(["table1", "--method", "spectral", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    table = printed_table1()
+    assert out["m_kg"] == list(table.masses_kg)
+    np.testing.assert_array_equal(out["lambda_printed"], table.lambdas)
+    model = eigenvalues(SEDSAT.replace(end_mass_kg=10.0), 6, "spectral").lambdas[1:]
+    np.testing.assert_allclose(out["lambda_model"][table.masses_kg.index(10.0)], model, rtol=1e-12)
+    assert out["end_mass_law"]["excluded_m_kg"] == [3.0]
+
+
+def test_cli_table1_refuses_a_system_without_tether(capsys):
+    from tether_num.cli import main
+
+    assert main(["table1", "--tether-mass", "0"]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_paper_item_writes_the_comparison(tmp_path):
+    from tether_num.paper import reproduce
+
+    reproduce(tmp_path, ["table1"], progress=False)
+    with open(tmp_path / "table1_comparison.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 5 * len(printed_table1().masses_kg)
+    for row in rows:
+        printed, model = float(row["lambda_printed"]), float(row["lambda_model"])
+        assert float(row["relative_difference"]) == pytest.approx(model / printed - 1.0, rel=1e-9)

@@ -625,6 +625,37 @@ def _run_eigen(args: argparse.Namespace) -> tuple[dict, str]:
     return result.to_dict(), "\n".join(lines)
 
 
+# --- tether table1 -------------------------------------------------------------------------------
+
+
+def _configure_table1(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--method",
+        default="legendre",
+        choices=("legendre", "spectral", "shooting"),
+        help="eigen-solver of the model's values (default legendre: the exact equation)",
+    )
+    add_system_options(p)
+    add_json_option(p)
+
+
+def _run_table1(args: argparse.Namespace) -> tuple[dict, str]:
+    from .reference import end_mass_law, table1_comparison
+
+    system = system_from_args(args)
+    comparison = table1_comparison(system, args.method)
+    law = end_mass_law(system)
+    lines = [
+        f"Table 1, printed / model ({args.method}) / relative difference, "
+        f"M = {system.sat_mass_kg:g} kg, rho*L = {system.tether_mass_kg:g} kg",
+        comparison.markdown(),
+        f"rows with an end mass fit the model at m_eff = {law.slope:.4f} m + "
+        f"{law.offset_kg:.4f} kg (rows left out of the fit: "
+        f"{', '.join(f'{m:g} kg' for m in law.excluded_kg) or 'none'})",
+    ]
+    return {**comparison.to_dict(), "end_mass_law": law.to_dict()}, "\n".join(lines)
+
+
 COMMANDS: dict[str, Command] = {
     "orbit": Command("final orbit of the two-cut injection (exact)", _configure_orbit, _run_orbit),
     "derive": Command(
@@ -651,6 +682,11 @@ COMMANDS: dict[str, Command] = {
         "eigenvalues (and eigenfunctions) of the tether's transverse modes",
         _configure_eigen,
         _run_eigen,
+    ),
+    "table1": Command(
+        "the eigenvalues printed in the paper's Table 1 against the model's",
+        _configure_table1,
+        _run_table1,
     ),
     "reproduce": Command(
         "write the paper's figures and tables into a folder", _configure_reproduce, _run_reproduce

@@ -96,17 +96,28 @@ def fig11(out: Path, system: TetherSystem) -> list[Path]:
     return [save_figure(fig, out / "fig11.png"), write_csv(out / "fig11.csv", columns)]
 
 
-@paper_item("table1", "Table 1: eigenvalues λ_2…λ_6 for end masses m = 0–15 kg")
+@paper_item(
+    "table1",
+    "Table 1: eigenvalues λ_2…λ_6 for end masses m = 0–15 kg, and beside them the values "
+    "printed in the paper with the relative difference",
+)
 def table1(out: Path, system: TetherSystem) -> list[Path]:
-    """λ_2…λ_6 (λ_1 = 1) from the exact characteristic equation in Ferrers functions."""
+    """λ_2…λ_6 (λ_1 = 1) from the exact characteristic equation in Ferrers functions
+    (``table1``), and the printed values beside them (``table1_comparison``)."""
     from ..modes import eigenvalues
+    from ..reference import table1_comparison
 
     rows = [
         (m, *eigenvalues(system.replace(end_mass_kg=m), 6, "legendre").lambdas[1:])
         for m in TABLE1_MASSES_KG
     ]
     header = ("m_kg", *(f"lambda_{i}" for i in range(2, 7)))
-    return write_table(out / "table1", header, rows)
+    comparison = table1_comparison(system).rows()
+    return write_table(out / "table1", header, rows) + write_table(
+        out / "table1_comparison",
+        tuple(comparison[0]),
+        [tuple(row.values()) for row in comparison],
+    )
 
 
 @paper_item(
