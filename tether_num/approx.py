@@ -47,10 +47,14 @@ class ApproximateOrbit:
 
     Attributes
     ----------
-    a_km : semimajor axis, km.
-    e : eccentricity.
-    h_p_km, h_a_km : perigee and apogee heights above R_E, km.
-    order : truncation order used (error O(ε^{order+1})).
+    a_km : float or ndarray
+        Semimajor axis, km.
+    e : float or ndarray
+        Eccentricity.
+    h_p_km, h_a_km : float or ndarray
+        Perigee and apogee heights above R_E, km.
+    order : int
+        Truncation order used (error O(ε^{order+1})).
     """
 
     a_km: float | np.ndarray
@@ -139,9 +143,12 @@ class ApproximateInjection:
 
     Attributes
     ----------
-    first : G's orbit after the first cut.
-    second : the satellite's orbit after the second cut (its order may be lower than requested).
-    order : the requested truncation order.
+    first : ApproximateOrbit
+        G's orbit after the first cut.
+    second : ApproximateOrbit
+        The satellite's orbit after the second cut (its order may be lower than requested).
+    order : int
+        The requested truncation order.
     """
 
     first: ApproximateOrbit
@@ -207,9 +214,12 @@ class ApproximationErrors:
 
     Attributes
     ----------
-    lengths_km, theta_m_deg, delta_deg, nu_c_deg : the sweep axes (tether length L sets ε).
-    epsilon : ε = OG/(2 R_O) for each length.
-    errors : quantity → order → signed error in the quantity's unit (km or none). First-cut quantities
+    lengths_km, theta_m_deg, delta_deg, nu_c_deg : ndarray
+        The sweep axes (tether length L sets ε).
+    epsilon : ndarray
+        ε = OG/(2 R_O) for each length.
+    errors : dict[str, dict[int, ndarray]]
+        Quantity → order → signed error in the quantity's unit (km or none). First-cut quantities
         (a_km, e, h_pg_km, h_ag_km; orders 1–3) have shape (len L, len θ_M, len δ); second-cut ones
         (a_s_km, e_s, h_ps_km, h_as_km; orders 1–2) one more axis, ν_c.
     """

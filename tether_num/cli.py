@@ -36,7 +36,15 @@ class _Parser(argparse.ArgumentParser):
 class Command:
     """A subcommand: its help text, how it adds options, and how it runs.
 
-    ``run`` returns ``(payload, summary)``: the JSON-ready dict and the readable text.
+    Attributes
+    ----------
+    help : str
+        The subcommand's help text.
+    configure : Callable[[argparse.ArgumentParser], None]
+        Adds the subcommand's options to its parser.
+    run : Callable[[argparse.Namespace], tuple[dict, str]]
+        Runs the subcommand on the parsed arguments; returns ``(payload, summary)``: the
+        JSON-ready dict and the readable text.
     """
 
     help: str

@@ -88,8 +88,10 @@ class Orbit:
 
     Attributes
     ----------
-    a_km : semimajor axis, km.
-    e : eccentricity.
+    a_km : float or ndarray
+        Semimajor axis, km.
+    e : float or ndarray
+        Eccentricity.
     """
 
     a_km: float | np.ndarray
@@ -140,15 +142,24 @@ class FirstCut:
 
     Attributes
     ----------
-    system : the tethered system.
-    theta_m_deg, delta_deg : cut parameters θ_M and δ, degrees.
-    u : nondimensional libration rate θ̇/ω_O at the cut (about O's vertical).
-    r_km, v_km_s : G's inertial state in O's orbital frame at the cut (x radial, y along-track).
-    orbit : G's orbit.
-    nu_i_rad : true anomaly of G at the cut, rad.
-    phi_rad : angle φ between EO and EG, rad.
-    theta0_rad : libration angle about G's local vertical, θ_0 = δ − φ, rad.
-    dtheta0 : libration rate about G's vertical in true anomaly, θ'_0 = dθ/dν.
+    system : TetherSystem
+        The tethered system.
+    theta_m_deg, delta_deg : float
+        Cut parameters θ_M and δ, degrees.
+    u : float
+        Nondimensional libration rate θ̇/ω_O at the cut (about O's vertical).
+    r_km, v_km_s : ndarray, shape (2,)
+        G's inertial state in O's orbital frame at the cut (x radial, y along-track), km, km/s.
+    orbit : Orbit
+        G's orbit.
+    nu_i_rad : float
+        True anomaly of G at the cut, rad.
+    phi_rad : float
+        Angle φ between EO and EG, rad.
+    theta0_rad : float
+        Libration angle about G's local vertical, θ_0 = δ − φ, rad.
+    dtheta0 : float
+        Libration rate about G's vertical in true anomaly, θ'_0 = dθ/dν.
     """
 
     system: TetherSystem
@@ -333,8 +344,10 @@ class Libration:
 
     Attributes
     ----------
-    first : the first cut it starts from (ν_i, θ_0, θ'_0, e).
-    nu_end_rad : last true anomaly covered by the dense solution, rad.
+    first : FirstCut
+        The first cut it starts from (ν_i, θ_0, θ'_0, e).
+    nu_end_rad : float
+        Last true anomaly covered by the dense solution, rad.
     """
 
     first: FirstCut
@@ -398,12 +411,16 @@ class SecondCut:
 
     Attributes
     ----------
-    first : the first cut.
-    nu_c_rad : true anomaly of G at the second cut, rad.
-    theta_c_rad, dtheta_c : libration angle (rad) and rate dθ/dν at the cut.
-    orbit : the satellite's final orbit (a_s, e_s).
-    r_s_km, v_s_km_s : satellite state at the cut in G's local frame (radial, along-track), km, km/s,
-        shape (..., 2).
+    first : FirstCut
+        The first cut.
+    nu_c_rad : float or ndarray
+        True anomaly of G at the second cut, rad.
+    theta_c_rad, dtheta_c : float or ndarray
+        Libration angle (rad) and rate dθ/dν at the cut.
+    orbit : Orbit
+        The satellite's final orbit (a_s, e_s).
+    r_s_km, v_s_km_s : ndarray, shape (..., 2)
+        Satellite state at the cut in G's local frame (radial, along-track), km, km/s.
     """
 
     first: FirstCut
@@ -530,8 +547,10 @@ class IdealCut:
 
     Attributes
     ----------
-    first : the ideal first cut, computed exactly.
-    second : the ideal second cut, computed exactly from the idealised libration state.
+    first : FirstCut
+        The ideal first cut, computed exactly.
+    second : SecondCut
+        The ideal second cut, computed exactly from the idealised libration state.
     """
 
     first: FirstCut

@@ -23,11 +23,16 @@ class Elements:
 
     Attributes
     ----------
-    a : semimajor axis, units of the input position.
-    e : eccentricity.
-    e_vec : eccentricity (Runge–Lenz) vector, shape (..., 2).
-    nu : true anomaly of the state, rad, in (−π, π], measured in the direction of motion.
-    h : specific angular momentum (z component; positive for counter-clockwise motion).
+    a : ndarray
+        Semimajor axis, units of the input position.
+    e : ndarray
+        Eccentricity.
+    e_vec : ndarray, shape (..., 2)
+        Eccentricity (Runge–Lenz) vector.
+    nu : ndarray
+        True anomaly of the state, rad, in (−π, π], measured in the direction of motion.
+    h : ndarray
+        Specific angular momentum (z component; positive for counter-clockwise motion).
     """
 
     a: np.ndarray

@@ -132,10 +132,14 @@ class Lifetime:
 
     Attributes
     ----------
-    lifetime_s : lifetime, s (0 where the perigee is already below the re-entry height).
-    orbit : the initial orbit (a_km, e).
-    method : "king-hele" or "numerical".
-    valid : True where the method and the atmosphere model are within their validity ranges.
+    lifetime_s : float or ndarray
+        Lifetime, s (0 where the perigee is already below the re-entry height).
+    orbit : Orbit
+        The initial orbit (a_km, e).
+    method : str
+        "king-hele" or "numerical".
+    valid : bool or ndarray
+        True where the method and the atmosphere model are within their validity ranges.
     """
 
     lifetime_s: float | np.ndarray
@@ -269,8 +273,10 @@ class Decay:
 
     Attributes
     ----------
-    lifetime : the resulting lifetime (method "numerical").
-    t_s, a_km, e : the decay history at the integrator's steps (time s, semimajor axis km, e).
+    lifetime : Lifetime
+        The resulting lifetime (method "numerical").
+    t_s, a_km, e : ndarray
+        The decay history at the integrator's steps (time s, semimajor axis km, e).
     """
 
     lifetime: Lifetime
@@ -432,10 +438,14 @@ class InjectionLifetimes:
 
     Attributes
     ----------
-    two_cut : the satellite after the second cut.
-    one_cut : the satellite released alone at the first cut (baseline).
-    g_orbit : a satellite left on G's orbit (no second cut).
-    ideal : the satellite after the ideal cuts (docs/model.md §5).
+    two_cut : Lifetime
+        The satellite after the second cut.
+    one_cut : Lifetime
+        The satellite released alone at the first cut (baseline).
+    g_orbit : Lifetime
+        A satellite left on G's orbit (no second cut).
+    ideal : Lifetime
+        The satellite after the ideal cuts (docs/model.md §5).
     """
 
     two_cut: Lifetime

@@ -177,10 +177,14 @@ class CutScan:
 
     Attributes
     ----------
-    nu_c_deg : second-cut true anomalies, degrees.
-    second : the satellite's final orbits.
-    lifetime : their King-Hele lifetimes.
-    slack : min G between the cuts for each ν_c.
+    nu_c_deg : ndarray
+        Second-cut true anomalies, degrees.
+    second : SecondCut
+        The satellite's final orbits.
+    lifetime : Lifetime
+        Their King-Hele lifetimes.
+    slack : SlackCheck
+        Min G between the cuts for each ν_c.
     """
 
     nu_c_deg: np.ndarray
@@ -256,15 +260,24 @@ class Optimum:
 
     Attributes
     ----------
-    theta_m_deg, delta_deg, nu_c_deg : optimum cut parameters, degrees.
-    second : the satellite's final orbit.
-    lifetime : its lifetime (King-Hele).
-    one_cut : lifetime of the one-cut baseline with the same θ_M and δ.
-    ideal : lifetime after the ideal cuts (docs/model.md §5).
-    tension_factor_min : min G between the cuts (> 0: taut).
-    apogee_passage : the apogee passage of G whose orbit contains ν_c (1, 2, …).
-    reduced : True if θ_M and δ were held fixed (only ν_c optimised).
-    converged : whether conjugate gradients met the gradient tolerance.
+    theta_m_deg, delta_deg, nu_c_deg : float
+        Optimum cut parameters, degrees.
+    second : SecondCut
+        The satellite's final orbit.
+    lifetime : Lifetime
+        Its lifetime (King-Hele).
+    one_cut : Lifetime
+        Lifetime of the one-cut baseline with the same θ_M and δ.
+    ideal : Lifetime
+        Lifetime after the ideal cuts (docs/model.md §5).
+    tension_factor_min : float
+        Min G between the cuts (> 0: taut).
+    apogee_passage : int
+        The apogee passage of G whose orbit contains ν_c (1, 2, …).
+    reduced : bool
+        True if θ_M and δ were held fixed (only ν_c optimised).
+    converged : bool
+        Whether conjugate gradients met the gradient tolerance.
     """
 
     theta_m_deg: float

@@ -151,9 +151,12 @@ class SlackCheck:
 
     Attributes
     ----------
-    nu_c_rad : true anomaly of the second cut, rad.
-    tension_factor_min : min of G over [ν_i, ν_c].
-    nu_min_rad : where that minimum is reached, rad.
+    nu_c_rad : float or ndarray
+        True anomaly of the second cut, rad.
+    tension_factor_min : float or ndarray
+        Min of G over [ν_i, ν_c].
+    nu_min_rad : float or ndarray
+        Where that minimum is reached, rad.
     """
 
     nu_c_rad: float | NDArray[np.float64]
@@ -209,11 +212,16 @@ class TensionLimit:
 
     Attributes
     ----------
-    theta_m_deg : the limit, degrees (min G over the span is zero there).
-    delta_deg : libration angle at the first cut, degrees.
-    nu_end_deg : end of the checked span, true anomaly of G in degrees (None: circular orbit).
-    nu_slack_deg : true anomaly where G first touches zero at the limit, degrees.
-    end_mass_kg : end mass m, kg (None: circular orbit, independent of m).
+    theta_m_deg : float
+        The limit, degrees (min G over the span is zero there).
+    delta_deg : float
+        Libration angle at the first cut, degrees.
+    nu_end_deg : float or None
+        End of the checked span, true anomaly of G in degrees (None: circular orbit).
+    nu_slack_deg : float
+        True anomaly where G first touches zero at the limit, degrees.
+    end_mass_kg : float or None
+        End mass m, kg (None: circular orbit, independent of m).
     """
 
     theta_m_deg: float

@@ -25,7 +25,18 @@ ItemFunction = Callable[[Path, TetherSystem], list[Path]]
 
 @dataclass(frozen=True)
 class PaperItem:
-    """A figure or table of the paper: its name, caption and the function that writes it."""
+    """A figure or table of the paper: its name, caption and the function that writes it.
+
+    Attributes
+    ----------
+    name : str
+        The item's name, one of :data:`ORDER` (``fig3``, ``table1``, …).
+    title : str
+        Its caption.
+    write : Callable[[Path, TetherSystem], list[Path]]
+        The function that writes it: ``write(out, system)`` writes the item's files into the
+        folder ``out`` and returns their paths.
+    """
 
     name: str
     title: str
