@@ -110,6 +110,8 @@ def test_eigenmode_items(tmp_path):
         "fig11.csv",
         "table1.csv",
         "table1.md",
+        "table1_comparison.csv",
+        "table1_comparison.md",
     }
     header, rows = read_csv(tmp_path / "table1.csv")
     assert header == ["m_kg", "lambda_2", "lambda_3", "lambda_4", "lambda_5", "lambda_6"]
