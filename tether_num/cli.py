@@ -664,6 +664,79 @@ def _run_table1(args: argparse.Namespace) -> tuple[dict, str]:
     return {**comparison.to_dict(), "end_mass_law": law.to_dict()}, "\n".join(lines)
 
 
+# --- tether floquet ------------------------------------------------------------------------------
+
+
+def _configure_floquet(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--theta-l",
+        required=True,
+        metavar="DEG",
+        help="libration amplitude(s) theta_L about G, deg, in [0, 90): a value, a list or a "
+        "range 0:65:0.25",
+    )
+    p.add_argument(
+        "--lambda",
+        dest="lambda_values",
+        required=True,
+        metavar="X",
+        help="eigenvalue(s) lambda >= 0 of the mode (lambda_1 = 1): a value, a list or a range "
+        "0:70:0.05",
+    )
+    p.add_argument(
+        "--direction",
+        choices=("in_plane", "out_of_plane"),
+        default="in_plane",
+        help="time equation: in_plane (Z) or out_of_plane (E) (default in_plane)",
+    )
+    p.add_argument("--force", action="store_true", help="allow a chart of more than 10^7 points")
+    add_json_option(p)
+
+
+def _run_floquet(args: argparse.Namespace) -> tuple[dict, str]:
+    from .errors import ParameterError
+    from .floquet import MAX_CHART_POINTS, floquet_chart, monodromy
+
+    def axis(flag: str, text: str) -> list[float]:
+        count = 0  # the values a range would list, counted before listing them
+        for part in text.split(","):
+            try:
+                start, stop, step = map(float, part.split(":"))
+            except ValueError:  # a single value, or a malformed part parse_values rejects
+                start, stop, step = 0.0, 0.0, 1.0
+            count += int(max(stop - start, 0.0) / step) + 1 if step > 0 else 1
+        if count > MAX_CHART_POINTS and not args.force:
+            raise ParameterError(
+                f"{flag} {text} has {count} values (> {MAX_CHART_POINTS}): use --force"
+            )
+        try:
+            return parse_values(text)
+        except argparse.ArgumentTypeError as exc:
+            raise ParameterError(f"{flag}: {exc}") from None
+
+    thetas = axis("--theta-l", args.theta_l)
+    lambdas = axis("--lambda", args.lambda_values)
+    if len(thetas) == 1 and len(lambdas) == 1:
+        point = monodromy(thetas[0], lambdas[0], args.direction)
+        rho = ", ".join(f"{r.real:.10g}{r.imag:+.10g}i" for r in point.multipliers)
+        summary = (
+            f"{args.direction} Hill equation, theta_L = {thetas[0]:g} deg, lambda = "
+            f"{lambdas[0]:g}: period T = {point.period_rad:.12g} rad\n"
+            f"  trace = {point.trace:.12g}, multipliers {rho}\n"
+            f"  {'stable' if point.stable else 'not stable'}, growth per orbit = "
+            f"{point.growth_per_orbit:.6g} e-folds"
+        )
+        return point.to_dict(), summary
+    chart = floquet_chart(thetas, lambdas, args.direction, force=args.force)
+    summary = (
+        f"{args.direction} Ince-Strutt chart: {len(thetas)} theta_L x {len(lambdas)} lambda, "
+        f"{chart.unstable.mean():.1%} unstable, largest growth per orbit "
+        f"{chart.growth_per_orbit.max():.6g} e-folds, max |det M - 1| = "
+        f"{chart.determinant_error:.1e} (the grid: see --json)"
+    )
+    return chart.to_dict(), summary
+
+
 COMMANDS: dict[str, Command] = {
     "orbit": Command("final orbit of the two-cut injection (exact)", _configure_orbit, _run_orbit),
     "derive": Command(
@@ -695,6 +768,11 @@ COMMANDS: dict[str, Command] = {
         "the eigenvalues printed in the paper's Table 1 against the model's",
         _configure_table1,
         _run_table1,
+    ),
+    "floquet": Command(
+        "Floquet multipliers of the time equations in a circular orbit (Ince-Strutt chart)",
+        _configure_floquet,
+        _run_floquet,
     ),
     "reproduce": Command(
         "write the paper's figures and tables into a folder", _configure_reproduce, _run_reproduce

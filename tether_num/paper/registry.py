@@ -50,10 +50,11 @@ ORDER = (
     "expansions",
     "perturbation",
     "stability_map",
+    "ince_strutt",
     "claims",
 )
 """Every item's name, in the order they are listed and run: the figures by number, Table 1 and the
-other tables, the stability map, ``claims.md``."""
+other tables, the stability map, the Ince–Strutt charts, ``claims.md``."""
 
 REGISTRY: dict[str, PaperItem] = {}
 """Every reproducible item, by name (``fig3``, ``table1``, …), in the order of :data:`ORDER`."""
