@@ -40,12 +40,12 @@ q = q̄ + 2√3 α a cos ων − (β a²/2) cos 2ων, ω = 2π/T = √3 (1 −
 (in plane) q̄ = 3λ − 3a², α = λ − 1, β = −6λ and (out of plane) q̄ = 3λ + 1, α = λ, β = −6λ.
 Exactly, q = q₀ + 2α θ' + β sin²θ (q₀ constant): θ' holds the odd harmonics of ω only,
 sin²θ the even ones, so the odd tongues come through the θ' term alone (in plane its weight
-α = λ − 1 vanishes with mode 1). The
-tongues leave λ where √q̄ = j ω/2, j = 1, 2, …: λ = j²/4 in plane, λ = j²/4 − 1/3 out of plane
-(j = 1 out of plane lies at λ < 0). Tongue j has width O(a^j): j = 1 from the cos ων term at first
-order (in plane: λ = 1/4 ± (√3/4) a), j = 2 from cos 2ων and (cos ων)² at second order — in plane
-1 ≤ λ ≤ 1 + a² (the edge λ = 1 is mode 1, parabolic at every amplitude), out of plane
-2/3 − (95/162) a² ≤ λ ≤ 2/3 − (35/162) a² — and j ≥ 3 at order a^j (narrow tongues).
+α = λ − 1 vanishes with mode 1). The tongues leave λ where √q̄ = j ω/2, j = 1, 2, …: λ = j²/4
+in plane, λ = j²/4 − 1/3 out of plane (j = 1 out of plane lies at λ < 0). Tongue j has width
+O(a^j): j = 1 from the cos ων term at first order (in plane: λ = 1/4 ± (√3/4) a), j = 2 from
+cos 2ων and (cos ων)² at second order — in plane 1 ≤ λ ≤ 1 + a² (the edge λ = 1 is mode 1,
+parabolic at every amplitude), out of plane 2/3 − (95/162) a² ≤ λ ≤ 2/3 − (35/162) a² — and
+j ≥ 3 at order a^j (narrow tongues).
 """
 
 from __future__ import annotations
