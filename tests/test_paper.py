@@ -68,6 +68,7 @@ def test_registry_is_in_figure_number_order():
         "expansions",
         "perturbation",
         "stability_map",
+        "ince_strutt",
         "claims",
     ]
 
