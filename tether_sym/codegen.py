@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import difflib
 import hashlib
-import importlib.util
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,20 +18,15 @@ from pathlib import Path
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
+import tether_num
+from tether_num._io import write_text
+
 from . import injection as inj
 from . import modes as md
 
-
-def _package_dir(name: str) -> Path:
-    """Folder of the package ``name``, found without importing it."""
-    spec = importlib.util.find_spec(name)
-    if spec is None or not spec.submodule_search_locations:
-        raise ImportError(f"package {name} is not installed")
-    return Path(list(spec.submodule_search_locations)[0])
-
-
-GENERATED_DIR = _package_dir("tether_num") / "_generated"
-"""Where the generated modules live (tether_num/_generated), found without importing tether_num."""
+GENERATED_DIR = Path(tether_num.__file__).parent / "_generated"
+"""Where the generated modules live (tether_num/_generated); written atomically, never imported
+here (importing tether_num loads neither the generated modules nor sympy)."""
 
 INDENT = " " * 4
 
@@ -296,9 +290,7 @@ def write(directory: Path = GENERATED_DIR) -> list[Path]:
     """Regenerate every module into ``directory``; returns the paths written."""
     paths = []
     for name, text in generate().items():
-        path = Path(directory) / name
-        path.write_text(text, encoding="utf-8")
-        paths.append(path)
+        paths.append(write_text(Path(directory) / name, text))
     return paths
 
 

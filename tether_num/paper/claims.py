@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._io import write_text
 from ..system import SEDSAT, TetherSystem
 from .registry import paper_item, system_label
 from .stability import (
@@ -203,7 +204,7 @@ def claims(out: Path, system: TetherSystem) -> list[Path]:
         ]
     )
     path = out / "claims.md"
-    path.write_text("\n".join(lines) + "\n")
+    write_text(path, "\n".join(lines) + "\n")
     return [path]
 
 

@@ -1,5 +1,6 @@
 """Writers shared by the paper's items: CSV columns, tables (CSV + Markdown) and figures (PNG).
 
+Every file is written atomically (:func:`tether_num._io.atomic_open`): complete or not at all.
 Figures are built on :class:`matplotlib.figure.Figure` directly, independent of pyplot and of any
 display; matplotlib is imported only when a figure is made.
 """
@@ -13,12 +14,14 @@ from typing import Any
 
 import numpy as np
 
+from .._io import atomic_open, write_text
+
 
 def write_csv(path: Path, columns: Mapping[str, Any]) -> Path:
     """Write equal-length ``columns`` (name → array-like values) as a CSV file with a header row."""
     names = list(columns)
     rows = zip(*(np.asarray(columns[n]).tolist() for n in names))
-    with open(path, "w", newline="") as fh:
+    with atomic_open(path, "w", newline="") as fh:
         writer = csv.writer(fh)
         writer.writerow(names)
         writer.writerows(rows)
@@ -30,7 +33,7 @@ def write_table(
 ) -> list[Path]:
     """Write a table as ``stem.csv`` and ``stem.md`` (Markdown, numbers to ``digits`` digits)."""
     csv_path, md_path = stem.with_suffix(".csv"), stem.with_suffix(".md")
-    with open(csv_path, "w", newline="") as fh:
+    with atomic_open(csv_path, "w", newline="") as fh:
         writer = csv.writer(fh)
         writer.writerow(header)
         writer.writerows(rows)
@@ -40,7 +43,7 @@ def write_table(
 
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(cell(x) for x in row) + " |" for row in rows]
-    md_path.write_text("\n".join(lines) + "\n")
+    write_text(md_path, "\n".join(lines) + "\n")
     return [csv_path, md_path]
 
 
@@ -54,5 +57,6 @@ def new_figure(nrows: int = 1, ncols: int = 1, **kwargs):
 
 def save_figure(fig, path: Path) -> Path:
     """Save ``fig`` as a PNG at 150 dpi."""
-    fig.savefig(path, dpi=150)
+    with atomic_open(path, "wb") as fh:
+        fig.savefig(fh, format="png", dpi=150)
     return path
