@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..sweep import process_pool
 from ..system import TetherSystem
 from .io import new_figure, save_figure, write_csv
 from .registry import paper_item, system_label
@@ -29,11 +30,9 @@ SCAN_THETA_M_DEG, SCAN_DELTA_DEG, SCAN_POINTS = 60.0, 2.0, 2000
 def _optima(system: TetherSystem) -> tuple:
     """Optimum cuts of ``system`` for every m of LIFETIME_MASSES_KG (two orbits), on all cores;
     computed once per system."""
-    from concurrent.futures import ProcessPoolExecutor
-
     from ..optimize import optimize_masses
 
-    with ProcessPoolExecutor() as pool:
+    with process_pool() as pool:
         return tuple(optimize_masses(LIFETIME_MASSES_KG, system, executor=pool, progress=False))
 
 

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..sweep import process_pool
 from ..system import TetherSystem
 from .io import new_figure, save_figure, write_csv, write_table
 from .registry import paper_item
@@ -24,11 +25,9 @@ STABILITY_ORBITS = 100
 def _stability_grid(system: TetherSystem) -> dict:
     """The paper's sweep (m × θ_M, 100 orbits, 6 modes, δ = 0) of ``system``, by (m, θ_M), on all
     cores like the lifetime optima; computed once per system."""
-    from concurrent.futures import ProcessPoolExecutor
-
     from ..stability import stability_sweep
 
-    with ProcessPoolExecutor() as pool:
+    with process_pool() as pool:
         results = stability_sweep(
             system,
             STABILITY_MASSES_KG,
@@ -46,14 +45,12 @@ def _printed_stability_grid(system: TetherSystem) -> dict:
     """The same sweep with the eigenvalues printed in the paper's Table 1 instead of the model's:
     λ_1 = 1 and, for each end mass, that row's λ_2…λ_6 (the printed table has every mass of the
     sweep). By (m, θ_M)."""
-    from concurrent.futures import ProcessPoolExecutor
-
     from ..reference import printed_table1
     from ..stability import stability_sweep
 
     table = printed_table1()
     results = []
-    with ProcessPoolExecutor() as pool:
+    with process_pool() as pool:
         for m in STABILITY_MASSES_KG:
             results += stability_sweep(
                 system,
