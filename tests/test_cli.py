@@ -66,11 +66,11 @@ def test_orbit_summary_is_readable(capsys):
 @pytest.mark.parametrize(
     "argv, fragment",
     [
-        (["orbit", "--theta-m", "90"], "theta_m_deg"),
-        (["orbit", "--delta", "70"], "delta_deg"),
-        (["orbit", "--m", "-1"], "end_mass_kg"),
-        (["orbit", "--length", "0"], "length_km"),
-        (["orbit", "--length", "5000"], "length_km"),
+        (["orbit", "--theta-m", "90"], "--theta-m = 90"),
+        (["orbit", "--delta", "70"], "--delta = 70"),
+        (["orbit", "--m", "-1"], "--m = -1"),
+        (["orbit", "--length", "0"], "--length = 0"),
+        (["orbit", "--length", "5000"], "--length = 5000"),
         (["orbit", "--nu-c", "-10"], "after the first"),
         (["orbit", "--length", "abc"], "invalid float"),
         (["orbit", "--bogus"], "unrecognized"),
@@ -109,7 +109,7 @@ def test_python_dash_m_exit_status_on_bad_input():
         check=False,
     )
     assert proc.returncode == 2
-    assert proc.stderr.count("\n") == 1 and "theta_m_deg" in proc.stderr
+    assert proc.stderr.count("\n") == 1 and "--theta-m = -3" in proc.stderr
 
 
 def test_reproduce_list(capsys):
@@ -141,9 +141,9 @@ def test_reproduce_takes_the_system_options(tmp_path):
 @pytest.mark.parametrize(
     "argv, fragment",
     [
-        (["--m", "-1"], "end_mass_kg"),
+        (["--m", "-1"], "--m = -1"),
         (["--length", "abc"], "invalid float"),
-        (["--sat-mass", "0"], "sat_mass_kg"),
+        (["--sat-mass", "0"], "--sat-mass = 0"),
     ],
 )
 def test_reproduce_bad_system_option_exits_2(tmp_path, capsys, argv, fragment):
@@ -211,10 +211,10 @@ def test_stability_grid_writes_a_table(capsys, tmp_path):
 @pytest.mark.parametrize(
     "argv, fragment",
     [
-        (["stability", "--orbits", "0"], "orbits"),
-        (["stability", "--modes", "0"], "n_modes"),
+        (["stability", "--orbits", "0"], "--orbits = 0"),
+        (["stability", "--modes", "0"], "--modes = 0"),
         (["stability", "--theta-m", "61:51:1"], "range"),
-        (["stability", "--theta-m", "90"], "theta_m_deg"),
+        (["stability", "--theta-m", "90"], "--theta-m = 90"),
         (["stability", "--m", "x"], "not a number"),
     ],
 )
@@ -247,7 +247,7 @@ def test_stability_bad_eigenvalues(capsys, lambdas, fragment):
 def test_stability_eigenvalues_and_modes_must_agree(capsys):
     assert exit_status(["stability", "--lambdas", "5.43,13.45", "--modes", "6"]) == 2
     err = capsys.readouterr().err.strip()
-    assert "n_modes = 6 disagrees with lambdas" in err and "\n" not in err
+    assert "--modes = 6 disagrees with lambdas" in err and "\n" not in err
 
 
 def test_eigen_json(capsys):
@@ -268,12 +268,12 @@ def test_eigen_eigenfunctions_and_system_options(capsys):
 @pytest.mark.parametrize(
     "argv, fragment",
     [
-        (["eigen", "--modes", "0"], "n_modes"),
+        (["eigen", "--modes", "0"], "--modes = 0"),
         (["eigen", "--modes", "2.5"], "invalid int"),
         (["eigen", "--method", "rayleigh"], "rayleigh"),
-        (["eigen", "--tether-mass", "0"], "tether_mass_kg"),
-        (["eigen", "--m", "-1"], "end_mass_kg"),
-        (["eigen", "--eigenfunctions", "1"], "n_points"),
+        (["eigen", "--tether-mass", "0"], "--tether-mass = 0"),
+        (["eigen", "--m", "-1"], "--m = -1"),
+        (["eigen", "--eigenfunctions", "1"], "--eigenfunctions = 1"),
     ],
 )
 def test_eigen_bad_input(capsys, argv, fragment):

@@ -2,8 +2,12 @@
 
 Each subcommand is a pair of functions registered in :data:`COMMANDS`: one adds its options to an
 argparse parser, the other runs it and returns the JSON-ready payload (a dict) plus a readable
-summary. No model code lives here. Errors raised by the library (:class:`TetherError`) and bad
-options end the program with exit status 2 and a single line on stderr.
+summary. No model code lives here. Errors raised by the library (:class:`TetherError`), bad
+options, output paths that cannot be written and computations that overflow end the program with
+exit status 2 and a single line on stderr naming the option the user typed; Ctrl-C ends it with
+exit status 130 and ``tether <command>: interrupted``; a closed stdout (``tether … | head``) with
+exit status 141, silently (the status of a command killed by SIGPIPE). numpy's floating-point
+warnings are not shown: every number of the result is checked to be finite instead.
 """
 
 from __future__ import annotations
@@ -11,18 +15,44 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
+import re
+import signal
 import sys
+import threading
 import warnings
-from collections.abc import Callable, Sequence
-from contextlib import nullcontext
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NoReturn
 
-from .errors import TetherError, ValidityWarning
+import numpy as np
+
+from .errors import ParameterError, TetherError, ValidityWarning
+from .sweep import WORKER_LIMIT, process_pool
 from .system import SEDSAT, TetherSystem
 
 EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130  # 128 + SIGINT, the shell's status of a command ended by Ctrl-C
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, the shell's status of a writer whose reader went away
+
+MAX_VALUES = 10_000
+"""The most values one option takes (``--m 0:40:0.01``, …)."""
+
+MAX_CASES = 10_000
+"""The most cases (points of the grid of the swept options) one command runs."""
+
+LIBRARY_NAMES = {
+    "end_mass_kg": "m",
+    "theta_m_deg": "theta_m",
+    "delta_deg": "delta",
+    "nu_c_deg": "nu_c",
+    "n_modes": "modes",
+    "n_points": "eigenfunctions",
+}
+"""Argument names of the library that a command's option sets under another name (argparse dest);
+an error message naming one of them names the option instead (:func:`name_options`)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -94,29 +124,78 @@ def add_json_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
+def parse_workers(text: str) -> int:
+    """A worker count from 1 to :data:`tether_num.sweep.WORKER_LIMIT` (for ``--workers``)."""
+    try:
+        workers = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 1 <= workers <= WORKER_LIMIT:
+        raise argparse.ArgumentTypeError(
+            f"{workers} is out of range: allowed 1 to {WORKER_LIMIT} (four per core)"
+        )
+    return workers
+
+
+def output_file(text: str) -> Path:
+    """A file to write (for ``--table``): its folder exists and is writable, it is no folder."""
+    path = Path(text)
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text!r} is a folder, not a file")
+    folder = path.parent
+    if not folder.is_dir():
+        raise argparse.ArgumentTypeError(f"{text!r}: the folder {str(folder)!r} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise argparse.ArgumentTypeError(f"{text!r}: the folder {str(folder)!r} is not writable")
+    return path
+
+
+def output_folder(text: str) -> Path:
+    """A folder to write into, created if missing (for ``--out``): it is no file, and the nearest
+    existing folder on its path is writable."""
+    path = Path(text)
+    if path.exists() and not path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text!r} is a file, not a folder")
+    existing = next(p for p in (path, *path.parents) if p.exists())
+    if not existing.is_dir():
+        raise argparse.ArgumentTypeError(f"{text!r}: {str(existing)!r} is a file, not a folder")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise argparse.ArgumentTypeError(f"{text!r}: the folder {str(existing)!r} is not writable")
+    return path
+
+
 def add_sweep_options(parser: argparse.ArgumentParser, rows: str) -> None:
     """Add ``--workers`` and ``--table`` for commands that run several cases."""
     parser.add_argument(
         "--workers",
-        type=int,
+        type=parse_workers,
         default=None,
         metavar="W",
-        help="processes for several cases (default: all cores)",
+        help=f"processes for several cases, 1 to {WORKER_LIMIT} (default: all cores)",
     )
     parser.add_argument(
         "--table",
-        type=Path,
+        type=output_file,
         default=None,
         metavar="CSV",
         help=f"also write the table of {rows} to this CSV file",
     )
 
 
-def case_executor(args: argparse.Namespace, cases: int):
-    """A process pool for several cases (``--workers``), or a null context (None) for one."""
-    from concurrent.futures import ProcessPoolExecutor
+def check_cases(cases: int, options: str) -> None:
+    """Refuse a grid of more than :data:`MAX_CASES` cases before running it."""
+    if cases > MAX_CASES:
+        raise ParameterError(
+            f"{options} make {cases} cases: at most {MAX_CASES} allowed in one run"
+        )
 
-    return ProcessPoolExecutor(max_workers=args.workers) if cases > 1 else nullcontext()
+
+def case_executor(args: argparse.Namespace, cases: int):
+    """The process pool of several cases (:func:`tether_num.sweep.process_pool`, ``--workers``
+    processes, no more than cases), or a null context (None) for one case."""
+    if cases <= 1:
+        return nullcontext()
+    return process_pool(min(args.workers or os.cpu_count() or 1, cases))
 
 
 def table_output(args: argparse.Namespace, header: list[str], rows: list[list]) -> str:
@@ -137,7 +216,10 @@ def table_output(args: argparse.Namespace, header: list[str], rows: list[list]) 
 
 
 def parse_values(text: str) -> list[float]:
-    """Numbers from "0,3,5" or inclusive ranges "51:61:1" (start:stop:step), mixed freely."""
+    """Numbers from "0,3,5" or inclusive ranges "51:61:1" (start:stop:step), mixed freely.
+
+    Every number is finite, and there are at most :data:`MAX_VALUES` values.
+    """
     values: list[float] = []
     for part in text.split(","):
         fields = part.strip().split(":")
@@ -147,15 +229,22 @@ def parse_values(text: str) -> list[float]:
             raise argparse.ArgumentTypeError(
                 f"{part!r} is not a number or a range start:stop:step"
             ) from None
+        if not all(math.isfinite(x) for x in numbers):
+            raise argparse.ArgumentTypeError(f"{part!r}: the numbers must be finite")
         if len(numbers) == 1:
-            values.extend(numbers)
+            start, step, steps = numbers[0], 0.0, 0.0
         elif len(numbers) == 3 and numbers[2] > 0 and numbers[1] >= numbers[0]:
-            count = int(math.floor((numbers[1] - numbers[0]) / numbers[2] + 1e-9)) + 1
-            values.extend(numbers[0] + k * numbers[2] for k in range(count))
+            start, stop, step = numbers
+            steps = (stop - start) / step + 1e-9  # inf if the step underflows the span
         else:
             raise argparse.ArgumentTypeError(
                 f"range {part!r} must be start:stop:step with step > 0 and stop >= start"
             )
+        if len(values) + steps + 1 > MAX_VALUES:
+            raise argparse.ArgumentTypeError(
+                f"{text!r} gives more than {MAX_VALUES} values, the most one option takes"
+            )
+        values.extend(start + k * step for k in range(math.floor(steps) + 1))
     return values
 
 
@@ -317,8 +406,8 @@ def _run_orbit(args: argparse.Namespace) -> tuple[dict, str]:
 def _configure_reproduce(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--out",
-        type=Path,
-        default=Path("results"),
+        type=output_folder,
+        default="results",
         metavar="DIR",
         help="folder to write the figures and tables into (default results/)",
     )
@@ -339,7 +428,11 @@ def _run_reproduce(args: argparse.Namespace) -> tuple[dict, str]:
     if args.list:
         items = {name: item.title for name, item in paper.REGISTRY.items()}
         return {"items": items}, "\n".join(f"{n:<12} {t}" for n, t in items.items())
-    names = None if args.only is None else [n.strip() for n in args.only.split(",") if n.strip()]
+    names = None if args.only is None else [n.strip() for n in args.only.split(",")]
+    if names is not None and not all(names):
+        raise ParameterError(
+            f"--only {args.only!r} has an empty item name: give NAME,NAME,... (see --list)"
+        )
     written = paper.reproduce(args.out, names, system=system_from_args(args))
     files = {name: [str(p) for p in paths] for name, paths in written.items()}
     summary = "\n".join(f"{name}: " + ", ".join(paths) for name, paths in files.items())
@@ -447,6 +540,7 @@ def _run_stability(args: argparse.Namespace) -> tuple[dict, str]:
 
     system = system_from_args(args)
     cases = len(args.m) * len(args.theta_m)
+    check_cases(cases, "--m and --theta-m")
     with case_executor(args, cases) as pool:
         results = stability_sweep(
             system,
@@ -793,28 +887,123 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def option_names(command: str) -> dict[str, str]:
+    """The option the user types for each argparse dest and library name (:data:`LIBRARY_NAMES`)
+    of ``command``: ``{"theta_m": "--theta-m", "theta_m_deg": "--theta-m", …}``."""
+    parser = _Parser()
+    COMMANDS[command].configure(parser)
+    options = {a.dest: a.option_strings[-1] for a in parser._actions if a.option_strings}
+    options.update({name: options[dest] for name, dest in LIBRARY_NAMES.items() if dest in options})
+    return options
+
+
+def name_options(message: str, command: str) -> str:
+    """``message`` with each ``name = `` of an argument of ``command`` written ``--option = ``."""
+    options = option_names(command)
+
+    def option(match: re.Match) -> str:
+        return options.get(match[1], match[1]) + " = "
+
+    return re.sub(r"(?<![\w-])([A-Za-z_]\w*) = ", option, message)
+
+
+def non_finite_key(payload: Any, path: str = "") -> str | None:
+    """The key path (``second_cut.h_ps_km``, ``cases[3].lambda[0]``) of the first non-finite
+    number in ``payload``, or None if every number is finite."""
+    if isinstance(payload, float):
+        return None if math.isfinite(payload) else path or "the top level"
+    if isinstance(payload, dict):
+        items: Iterator[tuple[str, Any]] = (
+            (f"{path}.{key}" if path else str(key), value) for key, value in payload.items()
+        )
+    elif isinstance(payload, (list, tuple)):
+        items = ((f"{path}[{k}]", value) for k, value in enumerate(payload))
+    else:
+        return None
+    for key, value in items:
+        found = non_finite_key(value, key)
+        if found is not None:
+            return found
+    return None
+
+
 def _one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
     print(f"tether: warning: {message}", file=sys.stderr if file is None else file)
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Run the ``tether`` command; returns the exit status."""
-    args = build_parser().parse_args(argv)
-    warnings.showwarning = _one_line_warning
-    warnings.simplefilter("always", ValidityWarning)
+def _interrupt(signum, frame) -> NoReturn:
+    """SIGINT handler: end the run (KeyboardInterrupt), ignoring any later Ctrl-C meanwhile."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    raise KeyboardInterrupt
+
+
+@contextmanager
+def _one_interrupt_ends_the_run() -> Iterator[None]:
+    """Within: the first Ctrl-C raises KeyboardInterrupt, later ones are ignored, so that closing
+    the process pool is not interrupted in turn. Untouched if SIGINT is ignored (a background
+    job) or handled by the caller, or off the main thread."""
+    if (
+        threading.current_thread() is not threading.main_thread()
+        or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+    ):
+        yield
+        return
+    signal.signal(signal.SIGINT, _interrupt)
     try:
-        payload, summary = COMMANDS[args.command].run(args)
-    except TetherError as exc:
-        print(f"tether {args.command}: error: {exc}", file=sys.stderr)
-        return EXIT_USAGE
-    if args.json:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+def _run(command: str, args: argparse.Namespace) -> str:
+    """The text to print: the summary, or the payload as JSON with ``--json``.
+
+    Raises
+    ------
+    TetherError
+        If the library refused the input, or the payload has a non-finite number.
+    """
+    payload, summary = COMMANDS[command].run(args)
+    where = non_finite_key(payload)
+    if where is not None:
+        raise TetherError(f"the result contains a non-finite number at {where}")
+    return json.dumps(payload, indent=2) if args.json else summary
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the ``tether`` command; returns the exit status.
+
+    The command runs with numpy's floating-point warnings off (``np.errstate(all="ignore")``):
+    the result is checked for non-finite numbers instead. Python warnings (ValidityWarning, …)
+    are shown as ``tether: warning: …`` lines.
+    """
+    args = build_parser().parse_args(argv)
+    command = args.command
+    with (
+        warnings.catch_warnings(),
+        np.errstate(all="ignore"),
+        _one_interrupt_ends_the_run(),
+    ):
+        warnings.showwarning = _one_line_warning
+        warnings.simplefilter("always", ValidityWarning)
         try:
-            summary = json.dumps(payload, indent=2, allow_nan=False)
-        except ValueError:
+            text = _run(command, args)
+            print(text, flush=True)
+        except TetherError as exc:
+            print(f"tether {command}: error: {name_options(str(exc), command)}", file=sys.stderr)
+            return EXIT_USAGE
+        except ArithmeticError as exc:  # OverflowError, ZeroDivisionError of Python floats
             print(
-                f"tether {args.command}: error: the result contains a non-finite number",
+                f"tether {command}: error: the computation failed on numbers out of range "
+                f"({type(exc).__name__}: {exc})",
                 file=sys.stderr,
             )
             return EXIT_USAGE
-    print(summary)
+        except BrokenPipeError:
+            # Point stdout at /dev/null so that the interpreter's final flush does not fail too.
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return EXIT_BROKEN_PIPE
+        except KeyboardInterrupt:
+            print(f"tether {command}: interrupted", file=sys.stderr)
+            return EXIT_INTERRUPTED
     return 0
