@@ -124,13 +124,21 @@ def add_json_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
-def parse_workers(text: str) -> int:
-    """A worker count from 1 to :data:`tether_num.sweep.WORKER_LIMIT` (for ``--workers``)."""
+def positive_int(text: str) -> int:
+    """A whole number >= 1 (for ``tension-limit --orbits``, which the library takes as an angle)."""
     try:
-        workers = int(text)
+        number = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if not 1 <= workers <= WORKER_LIMIT:
+    if number < 1:
+        raise argparse.ArgumentTypeError(f"{number} is out of range: allowed integers >= 1")
+    return number
+
+
+def parse_workers(text: str) -> int:
+    """A worker count from 1 to :data:`tether_num.sweep.WORKER_LIMIT` (for ``--workers``)."""
+    workers = positive_int(text)
+    if workers > WORKER_LIMIT:
         raise argparse.ArgumentTypeError(
             f"{workers} is out of range: allowed 1 to {WORKER_LIMIT} (four per core)"
         )
@@ -240,7 +248,7 @@ def parse_values(text: str) -> list[float]:
             raise argparse.ArgumentTypeError(
                 f"range {part!r} must be start:stop:step with step > 0 and stop >= start"
             )
-        if len(values) + steps + 1 > MAX_VALUES:
+        if steps >= MAX_VALUES or len(values) + math.floor(steps) + 1 > MAX_VALUES:
             raise argparse.ArgumentTypeError(
                 f"{text!r} gives more than {MAX_VALUES} values, the most one option takes"
             )
@@ -571,7 +579,7 @@ def _configure_tension_limit(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--orbits",
-        type=int,
+        type=positive_int,
         default=2,
         metavar="N",
         help="orbits of G after the first cut in which the tether must stay taut (default 2)",
@@ -939,9 +947,10 @@ def _interrupt(signum, frame) -> NoReturn:
 
 @contextmanager
 def _one_interrupt_ends_the_run() -> Iterator[None]:
-    """Within: the first Ctrl-C raises KeyboardInterrupt, later ones are ignored, so that closing
-    the process pool is not interrupted in turn. Untouched if SIGINT is ignored (a background
-    job) or handled by the caller, or off the main thread."""
+    """Within: the first Ctrl-C raises KeyboardInterrupt and later ones are ignored until the
+    process exits, so that neither closing the process pool nor the exit is interrupted in turn
+    (without an interrupt, Ctrl-C is handled as before on leaving). Untouched if SIGINT is ignored
+    (a background job) or handled by the caller, or off the main thread."""
     if (
         threading.current_thread() is not threading.main_thread()
         or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
@@ -952,7 +961,8 @@ def _one_interrupt_ends_the_run() -> Iterator[None]:
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, signal.default_int_handler)
+        if signal.getsignal(signal.SIGINT) is _interrupt:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 def _run(command: str, args: argparse.Namespace) -> str:
