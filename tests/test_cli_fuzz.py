@@ -122,6 +122,7 @@ def test_no_traceback_no_hang_no_non_finite_result(tmp_path, argv):
             capture_output=True,
             text=True,
             timeout=TIMEOUT_S,
+            cwd=tmp_path,  # files named by edge values (--table 0) land here
             env={**os.environ, "NUMBA_NUM_THREADS": "1"},
         )
     except subprocess.TimeoutExpired:
