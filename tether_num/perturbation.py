@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 from ._generated import perturbation as generated
 from .errors import ParameterError
 from .system import TetherSystem
-from .validation import check_integer
+from .validation import check_array, check_integer
 
 N_MODES = len(generated.EIGENVALUES[0](0.0))
 """Modes covered by the generated series (1…6)."""
@@ -174,7 +174,7 @@ def perturbation_modes(
     """
     lambdas = perturbation_eigenvalues(system, n_modes, order)
     s = system.sigma_s
-    x = system.tether_abscissa(sigma) / (1.0 - s)
+    x = system.tether_abscissa(check_array("sigma", sigma)) / (1.0 - s)
     psi = eigenfunction_series(x, s, min(order, EIGENFUNCTION_ORDERS[-1]))[:n_modes]
     at_s = end_value_series(s)[:n_modes]
     return lambdas, psi / at_s.reshape((n_modes,) + (1,) * x.ndim)

@@ -38,12 +38,20 @@ from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 
 from ._core import compilable
+from ._core.dop853 import FAILURES
 from .errors import IntegrationError, ParameterError, PerformanceWarning, ValidityWarning
 from .injection import FirstCut, first_cut
 from .sweep import parallel_map
 from .system import TetherSystem
 from .tension import tension_factor, tension_factor_from_kappa
-from .validation import check_choice, check_eccentricity, check_integer, check_number
+from .validation import (
+    check_choice,
+    check_eccentricity,
+    check_instance,
+    check_integer,
+    check_number,
+    check_vector,
+)
 
 DIRECTIONS = ("out_of_plane", "in_plane")
 """Directions of the transverse deviation: η (out of plane, E) and ζ (in plane, Z)."""
@@ -76,7 +84,28 @@ UNBOUNDED_EFOLDS = 1.0
 MIN_VALID_ORBITS = 4
 """Fewer valid (taut) orbits than this leave the verdicts undetermined ("invalid")."""
 
+MAX_MODES = 50
+"""Most transverse modes N of the time equations. The step count per orbit grows like √λ_N and the
+work per step like N: at SEDSAT, 100 orbits of 50 modes take about 10 s compiled."""
+
+MAX_ORBITS = 100_000
+"""Most orbits K of one run (the record holds K × (2 + 12N) floats)."""
+
+STEPS_PER_ROOT_LAMBDA = 35.0
+"""Predicted DOP853 steps per orbit per √λ_N at the default tolerance (measured 22–32 at SEDSAT,
+N = 6…100)."""
+
 MAX_STEPS_PER_ORBIT = 2_000_000
+"""Most steps in one orbit: more is refused up front (predicted) and stops the march (actual)."""
+
+MAX_WORK = 2e8
+"""Most predicted steps × modes of one run, K N STEPS_PER_ROOT_LAMBDA √λ_N: about 3 min compiled
+(25× that with the numpy integrator)."""
+
+RESCALE = 1e100
+"""At the end of an orbit, an amplitude column (X, X') larger than this is divided by its size and
+the factor kept in log scale: the equations are linear in it, so the envelopes stay exact (in
+log space) instead of overflowing after some 700 e-folds."""
 
 
 # --- the equations -------------------------------------------------------------------------------
@@ -211,12 +240,16 @@ def _warn_numpy_fallback() -> None:
     )
 
 
-def _march_numpy(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol):
-    """The same record with scipy's solve_ivp(DOP853) and the numpy right-hand side, per orbit."""
+def _march_numpy(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol, max_steps, rescale):
+    """The record of the compiled march (same arguments and outputs, see
+    :func:`tether_num._core.dop853.compile_march`) with scipy's solve_ivp(DOP853) and the numpy
+    right-hand side, one call per orbit; ``max_steps`` is not enforced by solve_ivp."""
     m = lam.size
     peaks = np.zeros((orbits, m))
     ends = np.zeros((orbits, y0.size))
     tension_factor_min = np.zeros(orbits)
+    log_scales = np.zeros((orbits, m))
+    log_scale = np.zeros(m)
     y, total = y0.copy(), 0
     for orbit in range(orbits):
         span = (nu0 + 2.0 * math.pi * orbit, nu0 + 2.0 * math.pi * (orbit + 1))
@@ -229,16 +262,23 @@ def _march_numpy(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol):
             atol=atol,
             args=(e, lam, out_of_plane),
         )
-        if not sol.success:
-            raise IntegrationError(
-                f"time equations: integration failed in orbit {orbit + 1}: {sol.message}"
-            )
-        peaks[orbit] = orbit_peaks(sol.t, sol.y[2 : 2 + m].T, sol.y[2 + m :].T)
         tension_factor_min[orbit] = np.min(tension_factor(sol.y[0], sol.y[1], e, sol.t))
-        y = sol.y[:, -1]
-        ends[orbit] = y
         total += sol.nfev // 12
-    return peaks, ends, tension_factor_min, total
+        if not sol.success:
+            failure = 1 + FAILURES.index(
+                "non_finite" if not np.isfinite(sol.y).all() else "step_collapse"
+            )
+            return peaks, ends, tension_factor_min, log_scales, total, failure, orbit
+        peaks[orbit] = orbit_peaks(sol.t, sol.y[2 : 2 + m].T, sol.y[2 + m :].T)
+        y = sol.y[:, -1].copy()
+        ends[orbit] = y
+        log_scales[orbit] = log_scale
+        size = np.maximum(np.abs(y[2 : 2 + m]), np.abs(y[2 + m :]))
+        big = size > rescale
+        y[2 : 2 + m][big] /= size[big]
+        y[2 + m :][big] /= size[big]
+        log_scale[big] += np.log(size[big])
+    return peaks, ends, tension_factor_min, log_scales, total, 0, orbits
 
 
 def numba_available() -> bool:
@@ -251,8 +291,13 @@ def numba_available() -> bool:
 
 def growth_rate(envelope: np.ndarray) -> float:
     """Least-squares slope of ln(envelope) against orbit number: e-folds per orbit."""
-    k = np.arange(1, envelope.size + 1)
-    return float(np.polyfit(k, np.log(envelope), 1)[0]) if envelope.size > 1 else 0.0
+    return _log_growth_rate(np.log(envelope))
+
+
+def _log_growth_rate(log_envelope: np.ndarray) -> float:
+    """:func:`growth_rate` of the envelope whose logarithm is given."""
+    k = np.arange(1, log_envelope.size + 1)
+    return float(np.polyfit(k, log_envelope, 1)[0]) if log_envelope.size > 1 else 0.0
 
 
 def verdict(envelope: np.ndarray) -> str:
@@ -263,11 +308,16 @@ def verdict(envelope: np.ndarray) -> str:
       straight line in the orbit number k (exponential growth) than in ln k (power-law growth)
       and gains at least ``UNBOUNDED_EFOLDS`` e-folds there; secular (power-law drift) otherwise.
     """
-    if envelope.max() <= BOUNDED_GROWTH * envelope[0]:
+    return _log_verdict(np.log(envelope))
+
+
+def _log_verdict(log_envelope: np.ndarray) -> str:
+    """:func:`verdict` of the envelope whose logarithm is given."""
+    if log_envelope.max() <= math.log(BOUNDED_GROWTH) + log_envelope[0]:
         return "bounded"
-    half = envelope.size // 2
-    k = np.arange(half + 1, envelope.size + 1, dtype=float)
-    log_env = np.log(envelope[half:])
+    half = log_envelope.size // 2
+    k = np.arange(half + 1, log_envelope.size + 1, dtype=float)
+    log_env = log_envelope[half:]
     exp_fit = np.polyfit(k, log_env, 1)
     pow_fit = np.polyfit(np.log(k), log_env, 1)
     exp_residual = np.sum((np.polyval(exp_fit, k) - log_env) ** 2)
@@ -288,11 +338,12 @@ class TimeEquations:
     envelopes : ndarray, shape (2, 2, N, K)
         max |X| over each orbit, dimensionless (X of the "initial speed" solution in units of
         X'(ν_0) = 1 per rad); axes (direction, solution, mode, orbit) in the order of
-        :data:`DIRECTIONS` and :data:`SOLUTIONS`, modes 1…N, orbits 1…K. By name:
-        :meth:`envelope`.
+        :data:`DIRECTIONS` and :data:`SOLUTIONS`, modes 1…N, orbits 1…K; inf where the value
+        exceeds the double range (about e^709). By name: :meth:`envelope`.
     end_states : ndarray, shape (K, 2 + 8N)
         The state y = [θ (rad), θ', X (4N), X' (4N)] at the end of each orbit (layout of
-        :func:`initial_state`). By name: :meth:`end_amplitudes`.
+        :func:`initial_state`); ±inf where an amplitude exceeds the double range. By name:
+        :meth:`end_amplitudes`.
     tension_factor_min : ndarray, shape (K,)
         min of the tension factor G(ν) over each orbit's step points, dimensionless.
     integrator : str
@@ -301,6 +352,10 @@ class TimeEquations:
         Accepted plus rejected DOP853 steps.
     rtol, atol : float
         Integration tolerances (relative; absolute, in the units of y).
+    log_envelopes : ndarray, shape (2, 2, N, K)
+        ln of ``envelopes``, finite even where they exceed the double range (the integration
+        rescales the amplitudes, see :data:`RESCALE`); the growth rates and verdicts use it.
+        Default: np.log(envelopes).
     """
 
     lambdas: np.ndarray
@@ -311,6 +366,11 @@ class TimeEquations:
     steps: int
     rtol: float
     atol: float
+    log_envelopes: np.ndarray = field(default=None, repr=False)  # type: ignore[arg-type]
+
+    def __post_init__(self) -> None:
+        if self.log_envelopes is None:
+            object.__setattr__(self, "log_envelopes", np.log(self.envelopes))
 
     @property
     def n_modes(self) -> int:
@@ -363,41 +423,52 @@ class TimeEquations:
         return int(slack[0]) if slack.size else self.orbits
 
     @property
+    def invalid_reason(self) -> str | None:
+        """Why the verdicts are "invalid" (fewer than ``MIN_VALID_ORBITS`` taut orbits), or None."""
+        valid = self.valid_orbits
+        if valid >= MIN_VALID_ORBITS:
+            return None
+        need = f"verdicts need at least MIN_VALID_ORBITS = {MIN_VALID_ORBITS} taut orbits"
+        if valid < self.orbits:
+            return f"tether slack in orbit {valid + 1}: {need}, {valid} before it"
+        return f"too few orbits: {need}, the run has {self.orbits}"
+
+    @property
     def growth_per_orbit(self) -> np.ndarray:
         """Growth rate (e-folds per orbit) of every envelope over the valid orbits, (2, 2, N)."""
-        return self._per_envelope(growth_rate)
+        return self._per_envelope(_log_growth_rate)
 
     @property
     def verdicts(self) -> np.ndarray:
-        """Verdict of every envelope over the valid orbits, shape (2, 2, N); "invalid" if the
-        tether went slack before ``MIN_VALID_ORBITS`` orbits."""
-        if self.valid_orbits < MIN_VALID_ORBITS:
+        """Verdict of every envelope over the valid orbits, shape (2, 2, N); "invalid" if there are
+        fewer than ``MIN_VALID_ORBITS`` (see :attr:`invalid_reason`)."""
+        if self.invalid_reason is not None:
             return np.full(self.envelopes.shape[:-1], "invalid", dtype=object)
-        return self._per_envelope(verdict)
+        return self._per_envelope(_log_verdict)
 
     def growth(self, direction: str, solution: str | None = None, *, mode: int) -> float:
         """Growth rate of one mode's envelope, e-folds per orbit over the valid orbits; the larger
         of the two solutions' when ``solution`` is None."""
-        return max(self._judge(growth_rate, direction, solution, mode))
+        return max(self._judge(_log_growth_rate, direction, solution, mode))
 
     def verdict(self, direction: str, solution: str | None = None, *, mode: int) -> str:
         """Verdict of one mode's envelope over the valid orbits; the worse of the two solutions'
         (in the order of :data:`VERDICTS`) when ``solution`` is None."""
-        if self.valid_orbits < MIN_VALID_ORBITS:
+        if self.invalid_reason is not None:
             return "invalid"
-        return max(self._judge(verdict, direction, solution, mode), key=VERDICTS.index)
+        return max(self._judge(_log_verdict, direction, solution, mode), key=VERDICTS.index)
 
     def _judge(self, judge, direction: str, solution: str | None, mode: int) -> list:
-        """``judge`` of the chosen envelope (or of both solutions') over the valid orbits."""
-        chosen = np.atleast_2d(self.envelopes[self._axes(direction, solution, mode)])
+        """``judge`` of the chosen log envelope (or of both solutions') over the valid orbits."""
+        chosen = np.atleast_2d(self.log_envelopes[self._axes(direction, solution, mode)])
         return [judge(env[: self.valid_orbits]) for env in chosen]
 
     def _per_envelope(self, judge) -> np.ndarray:
-        """``judge`` applied to every envelope over the valid orbits, shape (2, 2, N)."""
+        """``judge`` applied to every log envelope over the valid orbits, shape (2, 2, N)."""
         valid = self.valid_orbits
         out = np.empty(self.envelopes.shape[:-1], dtype=object)
         for index in np.ndindex(out.shape):
-            out[index] = judge(self.envelopes[index][:valid])
+            out[index] = judge(self.log_envelopes[index][:valid])
         return out
 
 
@@ -416,11 +487,12 @@ class Stability(TimeEquations):
     The other attributes and the accessors are those of :class:`TimeEquations`.
     """
 
-    first: FirstCut
-    lambdas_source: str
+    first: FirstCut = field(kw_only=True)
+    lambdas_source: str = field(kw_only=True)
 
     def to_dict(self) -> dict:
-        """JSON-ready {lambda, lambdas_source, orbits, envelope, growth_per_orbit, verdict, ...}."""
+        """JSON-ready {lambda, lambdas_source, orbits, envelope, log_envelope, growth_per_orbit,
+        verdict, invalid_reason, ...}; an envelope beyond the double range is None (null)."""
         growth, words = self.growth_per_orbit, self.verdicts
 
         def nested(values, leaf):
@@ -437,9 +509,14 @@ class Stability(TimeEquations):
             "lambda": self.lambdas.tolist(),
             "lambdas_source": self.lambdas_source,
             "orbits": self.orbits,
-            "envelope": nested(self.envelopes, lambda a: a.tolist()),
+            "envelope": nested(
+                self.envelopes,
+                lambda a: [[v if math.isfinite(v) else None for v in row] for row in a.tolist()],
+            ),
+            "log_envelope": nested(self.log_envelopes, lambda a: a.tolist()),
             "growth_per_orbit": nested(growth, lambda a: a.tolist()),
             "verdict": nested(words, lambda a: list(a)),
+            "invalid_reason": self.invalid_reason,
             "slack": self.slack,
             "valid_orbits": self.valid_orbits,
             "integrator": self.integrator,
@@ -467,9 +544,9 @@ def integrate_time_equations(
     nu0_rad, theta0_rad, dtheta0 : float
         True anomaly (rad), libration angle (rad) and rate dθ/dν at the start.
     lambdas : sequence of float
-        Eigenvalues λ_1…λ_N (> 0), dimensionless.
+        Eigenvalues λ_1…λ_N (> 0), dimensionless; N ≤ :data:`MAX_MODES`.
     orbits : int
-        Number of orbits K (≥ 1); an orbit is 2π of true anomaly.
+        Number of orbits K, 1…:data:`MAX_ORBITS`; an orbit is 2π of true anomaly.
     rtol, atol : float
         DOP853 tolerances, in (0, 1).
     integrator : {"auto", "numba", "numpy"}
@@ -483,25 +560,20 @@ def integrate_time_equations(
     Raises
     ------
     ParameterError
-        For an argument out of range, or ``integrator="numba"`` without numba.
+        For an argument out of range, a run predicted to need more than
+        :data:`MAX_STEPS_PER_ORBIT` steps per orbit or :data:`MAX_WORK` steps × modes, or
+        ``integrator="numba"`` without numba.
     IntegrationError
-        If the step size collapses, the step budget runs out or the amplitudes overflow.
+        If the step size collapses, an orbit needs more than :data:`MAX_STEPS_PER_ORBIT` steps or
+        the amplitudes overflow within one orbit.
     """
     e = check_eccentricity(e)
     nu0_rad = check_number("nu0_rad", nu0_rad)
     theta0_rad = check_number("theta0_rad", theta0_rad)
     dtheta0 = check_number("dtheta0", dtheta0)
-    given = np.asarray(lambdas, dtype=object)
-    if given.ndim != 1:
-        raise ParameterError(
-            f"lambdas has shape {given.shape}: allowed a one-dimensional sequence of eigenvalues"
-        )
-    lam = np.array(
-        [check_number(f"lambdas[{k}]", v, 0.0, closed=False) for k, v in enumerate(given)]
-    )
-    if lam.size < 1:
-        raise ParameterError("lambdas = [] is empty: give at least one eigenvalue")
-    orbits = check_integer("orbits", orbits, 1)
+    lam = check_vector("lambdas", lambdas, 0.0, closed=False, max_size=MAX_MODES)
+    orbits = check_integer("orbits", orbits, 1, MAX_ORBITS)
+    _check_work(lam, orbits)
     rtol = check_number("rtol", rtol, 0.0, 1.0, closed=False)
     atol = check_number("atol", atol, 0.0, 1.0, closed=False)
     integrator = check_choice("integrator", integrator, INTEGRATORS)
@@ -516,35 +588,76 @@ def integrate_time_equations(
     n = lam.size
     cols, out_of_plane = _layout(lam)
     y0 = initial_state(theta0_rad, dtheta0, n)
+    run = march if march is not None else _march_numpy
     with np.errstate(all="ignore"):
-        if march is not None:
-            peaks, ends, tension_factor_min, steps = march(
-                nu0_rad, y0, e, cols, out_of_plane, orbits, rtol, atol, orbits * MAX_STEPS_PER_ORBIT
+        peaks, ends, tension_factor_min, log_scales, steps, failure, done = run(
+            nu0_rad, y0, e, cols, out_of_plane, orbits, rtol, atol, MAX_STEPS_PER_ORBIT, RESCALE
+        )
+        if failure:
+            raise IntegrationError(
+                _failure_message(FAILURES[failure - 1], done, tension_factor_min)
             )
-            if steps < 0:
-                raise IntegrationError(
-                    "time equations: the step size collapsed or the step "
-                    "budget ran out (is the tether slack or the solution "
-                    "overflowing?)"
-                )
-            used = "numba"
-        else:
-            peaks, ends, tension_factor_min, steps = _march_numpy(
-                nu0_rad, y0, e, cols, out_of_plane, orbits, rtol, atol
-            )
-            used = "numpy"
-    if not (np.all(np.isfinite(peaks)) and np.all(np.isfinite(ends))):
-        raise IntegrationError("time equations: the solution overflowed (non-finite amplitudes)")
+        log_peaks = np.log(peaks) + log_scales
+        scale = np.exp(np.concatenate([log_scales, log_scales], axis=1))
+        ends[:, 2:] *= scale
+        envelopes = np.exp(log_peaks)
+    if not np.all(np.isfinite(log_peaks)):  # a peak of 0 or NaN: never for a valid run
+        raise IntegrationError("time equations: the envelopes are not finite in log space")
+
+    def by_axes(values):
+        return values.T.reshape(len(DIRECTIONS), len(SOLUTIONS), n, orbits)
+
     return TimeEquations(
         lambdas=lam,
-        envelopes=peaks.T.reshape(len(DIRECTIONS), len(SOLUTIONS), n, orbits),
+        envelopes=by_axes(envelopes),
         end_states=ends,
         tension_factor_min=tension_factor_min,
-        integrator=used,
+        integrator="numba" if march is not None else "numpy",
         steps=int(steps),
         rtol=rtol,
         atol=atol,
+        log_envelopes=by_axes(log_peaks),
     )
+
+
+def predicted_steps_per_orbit(lambdas: np.ndarray) -> float:
+    """Predicted DOP853 steps per orbit, :data:`STEPS_PER_ROOT_LAMBDA` √λ_N (at least √1)."""
+    return STEPS_PER_ROOT_LAMBDA * math.sqrt(max(float(np.max(lambdas)), 1.0))
+
+
+def _check_work(lambdas: np.ndarray, orbits: int) -> None:
+    """Refuse, before integrating, a run predicted to exceed the step limits."""
+    per_orbit = predicted_steps_per_orbit(lambdas)
+    if per_orbit > MAX_STEPS_PER_ORBIT:
+        raise ParameterError(
+            f"lambda_N = {float(np.max(lambdas)):.6g} is out of range for the time equations: an "
+            f"orbit would take about {per_orbit:.3g} steps, more than MAX_STEPS_PER_ORBIT = "
+            f"{MAX_STEPS_PER_ORBIT}"
+        )
+    work = orbits * lambdas.size * per_orbit
+    if work > MAX_WORK:
+        raise ParameterError(
+            f"orbits = {orbits} with {lambdas.size} modes (lambda_N = "
+            f"{float(np.max(lambdas)):.6g}) is too much work: about {work:.3g} steps x modes, "
+            f"allowed MAX_WORK = {MAX_WORK:.3g}; allowed orbits <= "
+            f"{int(MAX_WORK / (lambdas.size * per_orbit))} for these modes"
+        )
+
+
+def _failure_message(failure: str, done: int, tension_factor_min: np.ndarray) -> str:
+    """Why the march stopped in orbit ``done`` + 1, with the tension's state in that orbit."""
+    low = float(tension_factor_min[done])
+    tension = (
+        f"the tether is slack there (min G = {low:.3g} <= 0)"
+        if low <= 0.0
+        else f"the tether is taut (min G = {low:.3g} > 0)"
+    )
+    what = {
+        "step_collapse": "the step size collapsed",
+        "step_budget": f"more than MAX_STEPS_PER_ORBIT = {MAX_STEPS_PER_ORBIT} steps were needed",
+        "non_finite": "the amplitudes overflowed the double range within one orbit",
+    }[failure]
+    return f"time equations: {what} in orbit {done + 1} after {done} complete; {tension}"
 
 
 def check_lambdas(lambdas: Sequence[float]) -> np.ndarray:
@@ -562,16 +675,12 @@ def check_lambdas(lambdas: Sequence[float]) -> np.ndarray:
     Raises
     ------
     ParameterError
-        If there is none, or one is not a finite number > 1, or they do not increase strictly.
+        If there is none or more than MAX_MODES − 1, or one is not a finite number > 1, or they do
+        not increase strictly.
     """
-    values = np.array(
-        [
-            check_number(f"lambdas[{k}] (lambda_{k + 2})", v, RIGID_LAMBDA, closed=False)
-            for k, v in enumerate(lambdas)
-        ]
-    )
-    if values.size < 1:
-        raise ParameterError("lambdas = [] is empty: give lambda_2...lambda_N (at least one)")
+    values = check_vector("lambdas", lambdas, max_size=MAX_MODES - 1)
+    for k, v in enumerate(values):
+        check_number(f"lambdas[{k}] (lambda_{k + 2})", v, RIGID_LAMBDA, closed=False)
     if np.any(np.diff(values) <= 0.0):
         raise ParameterError(
             f"lambdas = {values.tolist()!r} are not strictly increasing: give lambda_2 < "
@@ -606,8 +715,8 @@ def stability(
     orbits : int
         Number of orbits of G to follow (≥ 1).
     n_modes : int, optional
-        Number of transverse modes N (≥ 1); default :data:`DEFAULT_MODES`, or len(lambdas) + 1
-        with ``lambdas``, which it must then equal.
+        Number of transverse modes N, 1…:data:`MAX_MODES`; default :data:`DEFAULT_MODES`, or
+        len(lambdas) + 1 with ``lambdas``, which it must then equal.
     delta_deg : float
         Libration angle at the first cut, degrees (the paper's procedure: 0).
     rtol, atol : float
@@ -623,12 +732,16 @@ def stability(
     Returns
     -------
     Stability
-        Flagged (``slack``) with a ValidityWarning if the tether goes slack during the run;
+        Flagged (``slack``) with a ValidityWarning if the tether goes slack during the run, and
+        with one saying why (``invalid_reason``) if the verdicts are "invalid";
         ``lambdas_source`` says where the eigenvalues came from.
     """
     from .modes import eigenvalues
 
-    first = first_cut(system, theta_m_deg, delta_deg)
+    first = first_cut(check_instance("system", system, TetherSystem), theta_m_deg, delta_deg)
+    check_integer("orbits", orbits, 1, MAX_ORBITS)
+    if n_modes is not None:
+        check_integer("n_modes", n_modes, 1, MAX_MODES, what="time equations")
     if lambdas is None:
         computed = eigenvalues(
             system, DEFAULT_MODES if n_modes is None else n_modes, method=eigen_method
@@ -636,7 +749,7 @@ def stability(
         higher, source = np.asarray(computed.lambdas[1:], dtype=float), computed.method
     else:
         higher, source = check_lambdas(lambdas), "user"
-        if n_modes is not None and check_integer("n_modes", n_modes, 1) != higher.size + 1:
+        if n_modes is not None and n_modes != higher.size + 1:
             raise ParameterError(
                 f"n_modes = {n_modes!r} disagrees with lambdas: {higher.size} eigenvalues "
                 f"lambda_2...lambda_{higher.size + 1} given, so n_modes = {higher.size + 1} "
@@ -654,14 +767,17 @@ def stability(
         integrator,
     )
     result = Stability(**vars(equations), first=first, lambdas_source=source)
+    case = f"theta_M = {first.theta_m_deg:g} deg, m = {system.end_mass_kg:g} kg"
+    problems = []
     if result.slack:
-        warnings.warn(
-            f"the tether goes slack (G <= 0) in orbit {result.valid_orbits + 1} at "
-            f"theta_M = {theta_m_deg:g} deg, m = {system.end_mass_kg:g} kg: verdicts "
-            f"use the {result.valid_orbits} taut orbits only",
-            ValidityWarning,
-            stacklevel=2,
+        problems.append(
+            f"the tether goes slack (G <= 0) in orbit {result.valid_orbits + 1} at {case}: "
+            f"verdicts use the {result.valid_orbits} taut orbits only"
         )
+    if result.invalid_reason is not None:
+        problems.append(f"verdicts invalid at {case}: {result.invalid_reason}")
+    if problems:
+        warnings.warn("; ".join(problems), ValidityWarning, stacklevel=2)
     return result
 
 
@@ -699,10 +815,12 @@ def stability_sweep(
     -------
     list of Stability
         In grid order; cases where the tether went slack are flagged, and one ValidityWarning
-        lists them.
+        lists them (another one says why, when verdicts are "invalid" for too few orbits).
     """
-
-    cases = [(float(m), float(t)) for m in end_masses_kg for t in theta_m_deg]
+    check_instance("system", system, TetherSystem)
+    masses = check_vector("end_masses_kg", end_masses_kg, 0.0)
+    amplitudes = check_vector("theta_m_deg", theta_m_deg)
+    cases = [(float(m), float(t)) for m in masses for t in amplitudes]
     results = parallel_map(
         partial(_stability_case, system, options),
         cases,
@@ -711,13 +829,17 @@ def stability_sweep(
         desc="stability",
     )
     slack = [f"(m = {m:g} kg, theta_M = {t:g} deg)" for (m, t), r in zip(cases, results) if r.slack]
+    short = [r.invalid_reason for r in results if r.invalid_reason is not None and not r.slack]
+    problems = []
     if slack:
-        warnings.warn(
+        problems.append(
             f"the tether goes slack (G <= 0) in {len(slack)} of {len(cases)} cases: "
-            f"{', '.join(slack)}; their verdicts use the taut orbits only",
-            ValidityWarning,
-            stacklevel=2,
+            f"{', '.join(slack)}; their verdicts use the taut orbits only"
         )
+    if short:
+        problems.append(f"verdicts invalid in {len(short)} of {len(cases)} cases: {short[0]}")
+    if problems:
+        warnings.warn("; ".join(problems), ValidityWarning, stacklevel=2)
     return results
 
 

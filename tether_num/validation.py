@@ -68,7 +68,9 @@ def check_integer(
     ):
         allowed = _range_text(low, high, "integers")
         context = f" for the {what}" if what else ""
-        raise ParameterError(f"{name} = {value!r} is out of range{context}: allowed {allowed}")
+        raise ParameterError(
+            f"{name} = {_brief(value)} is out of range{context}: allowed {allowed}"
+        )
     return int(value)
 
 
@@ -112,7 +114,7 @@ def check_number(
     )
     if number is None or not inside:
         allowed = _range_text(low, high, "finite numbers", closed)
-        raise ParameterError(f"{name} = {value!r} is out of range: allowed {allowed}")
+        raise ParameterError(f"{name} = {_brief(value)} is out of range: allowed {allowed}")
     return number
 
 
@@ -128,3 +130,93 @@ def check_choice(name: str, value: Any, allowed: Sequence[Any]) -> Any:
             f"{name} = {value!r} is unknown: allowed {', '.join(map(str, allowed))}"
         )
     return value
+
+
+def check_vector(
+    name: str,
+    value: Any,
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    closed: bool | tuple[bool, bool] = True,
+    min_size: int = 1,
+    max_size: int | None = None,
+) -> np.ndarray:
+    """``value`` as a one-dimensional float array of finite numbers in [low, high] (or open).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message (an element is named ``name[k]``).
+    value : object
+        The value to check: a sequence or 1-D array of numbers; not a string, and no booleans.
+    low, high : float, optional
+        Bounds of every element; None for no bound.
+    closed : bool or (bool, bool)
+        Whether the bounds belong to the allowed range, as for :func:`check_number`.
+    min_size, max_size : int, optional
+        Allowed number of elements; None for no upper limit.
+
+    Returns
+    -------
+    ndarray, shape (k,), float64
+    """
+    try:
+        array = None if isinstance(value, (str, bytes)) else np.asarray(value)
+        if array is not None and array.dtype.kind not in "iuf":
+            array = np.asarray(value, dtype=object)  # checked element by element below
+    except (TypeError, ValueError):  # ragged nesting
+        array = None
+    if array is None or array.ndim != 1:
+        shape = "" if array is None else f" (shape {array.shape})"
+        raise ParameterError(
+            f"{name} = {_brief(value)}{shape} is not allowed: give a one-dimensional sequence "
+            "of finite numbers"
+        )
+    if array.size < min_size or (max_size is not None and array.size > max_size):
+        allowed = _range_text(min_size, max_size, "sizes")
+        raise ParameterError(f"{name} has {array.size} elements: allowed {allowed}")
+    if array.dtype.kind in "iuf":
+        numbers = array.astype(float)
+        low_closed, high_closed = _closed_ends(closed)
+        bad = ~np.isfinite(numbers)
+        if low is not None:
+            bad |= numbers < low if low_closed else numbers <= low
+        if high is not None:
+            bad |= numbers > high if high_closed else numbers >= high
+        if not bad.any():
+            return numbers
+        first = int(np.flatnonzero(bad)[0])
+        check_number(f"{name}[{first}]", array[first], low, high, closed=closed)
+    return np.array(
+        [check_number(f"{name}[{k}]", v, low, high, closed=closed) for k, v in enumerate(array)]
+    )
+
+
+def _brief(value: Any) -> str:
+    """repr of ``value``, shortened to 60 characters for a message."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def check_instance(name: str, value: Any, kind: type) -> Any:
+    """``value`` if it is an instance of ``kind``."""
+    if not isinstance(value, kind):
+        raise ParameterError(
+            f"{name} = {_brief(value)} is not allowed: give a {kind.__name__} instance"
+        )
+    return value
+
+
+def check_array(name: str, value: Any) -> np.ndarray:
+    """``value`` as a float64 array of any shape if it holds numbers only (no strings, booleans
+    or None); whether they are finite and in range is the caller's check."""
+    try:
+        array = None if isinstance(value, (str, bytes)) else np.asarray(value)
+    except (TypeError, ValueError):  # ragged nesting
+        array = None
+    if array is None or array.dtype.kind not in "iuf":
+        raise ParameterError(
+            f"{name} = {_brief(value)} is not allowed: give numbers (an array of floats)"
+        )
+    return array.astype(float)

@@ -186,6 +186,12 @@ E5 = np.array(
 """Error weights of the 5th-order estimate over the 13 stages (dop853.f: er1…er12, 0)."""
 
 
+FAILURES = ("step_collapse", "step_budget", "non_finite")
+"""Why a march stopped early, by its code 1, 2, 3: the step size fell below 10 ulp of ν, an
+orbit took more than ``max_steps`` steps, or the error estimate was not finite (the solution
+overflowed within one orbit); min G per orbit then also holds that of the failing orbit so far."""
+
+
 def compile_march(coefficients: Callable, orbit_peaks: Callable) -> Callable:
     """The compiled DOP853 march of the time equations, built around the right-hand side's pieces.
 
@@ -202,11 +208,15 @@ def compile_march(coefficients: Callable, orbit_peaks: Callable) -> Callable:
     Returns
     -------
     callable
-        ``march(ν_0, y_0, e, λ, out_of_plane, orbits, rtol, atol, max_steps)`` →
-        ``(peaks (K, 4N), end states (K, 2 + 8N), min G per orbit (K,), steps)``, with the state
-        layout of :func:`tether_num.stability.initial_state` and the 4N columns' eigenvalues and
-        out-of-plane flags in ``λ`` and ``out_of_plane``; a negative step count signals a failure
-        (step size underflow or more than ``max_steps`` steps).
+        ``march(ν_0, y_0, e, λ, out_of_plane, orbits, rtol, atol, max_steps, rescale)`` →
+        ``(peaks (K, 4N), end states (K, 2 + 8N), min G per orbit (K,), ln scales (K, 4N), steps,
+        failure, completed orbits)``, with the state layout of
+        :func:`tether_num.stability.initial_state` and the 4N columns' eigenvalues and
+        out-of-plane flags in ``λ`` and ``out_of_plane``. The equations are linear in (X, X'):
+        at the end of an orbit every column whose largest |X| or |X'| exceeds ``rescale`` is
+        divided by it, and ln scales[k] holds, per column, the logarithm of the factor that
+        divides the peaks and end state of orbit k. ``failure`` is 0, or one of
+        :data:`FAILURES` (1-based) for the orbit after the completed ones.
     """
     import numba
 
@@ -215,13 +225,15 @@ def compile_march(coefficients: Callable, orbit_peaks: Callable) -> Callable:
     register_compilable()
 
     @numba.njit(cache=True)
-    def march(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol, max_steps):
+    def march(nu0, y0, e, lam, out_of_plane, orbits, rtol, atol, max_steps, rescale):
         n = y0.size
         m = lam.size
         k = np.zeros((N_STAGES + 1, n))
         peaks = np.zeros((orbits, m))
         ends = np.zeros((orbits, n))
         tension_factor_min = np.zeros(orbits)
+        log_scales = np.zeros((orbits, m))
+        log_scale = np.zeros(m)
         cap = 4096
         nus = np.zeros(cap)
         ys = np.zeros((cap, n))
@@ -255,8 +267,10 @@ def compile_march(coefficients: Callable, orbit_peaks: Callable) -> Callable:
                 min_step = 10.0 * abs(np.nextafter(nu, np.inf) - nu)
                 rejected = False
                 while True:
-                    if h_abs < min_step or total > max_steps:
-                        return peaks, ends, tension_factor_min, -1
+                    if h_abs < min_step or count >= max_steps:
+                        tension_factor_min[orbit] = g_low
+                        failure = 1 if h_abs < min_step else 2
+                        return peaks, ends, tension_factor_min, log_scales, total, failure, orbit
                     step = min(h_abs, nu_end - nu)
                     k[0] = f
                     for s in range(1, N_STAGES):
@@ -288,6 +302,9 @@ def compile_march(coefficients: Callable, orbit_peaks: Callable) -> Callable:
                     else:
                         error = step * err5 / math.sqrt((err5 + 0.01 * err3) * n)
                     total += 1
+                    if not math.isfinite(error):
+                        tension_factor_min[orbit] = min(g_low, g_new)
+                        return peaks, ends, tension_factor_min, log_scales, total, 3, orbit
                     if error < 1.0:
                         grow = 10.0 if error == 0.0 else min(10.0, 0.9 * error ** (-1.0 / 8.0))
                         if rejected:
@@ -316,6 +333,17 @@ def compile_march(coefficients: Callable, orbit_peaks: Callable) -> Callable:
             peaks[orbit] = orbit_peaks(nus[: count + 1], seg[:, 2 : 2 + m], seg[:, 2 + m :])
             tension_factor_min[orbit] = g_low
             ends[orbit] = y
-        return peaks, ends, tension_factor_min, total
+            log_scales[orbit] = log_scale
+            rescaled = False
+            for j in range(m):
+                size = max(abs(y[2 + j]), abs(y[2 + m + j]))
+                if size > rescale:
+                    y[2 + j] /= size
+                    y[2 + m + j] /= size
+                    log_scale[j] += math.log(size)
+                    rescaled = True
+            if rescaled:
+                g_here = rhs(nu, y, f)
+        return peaks, ends, tension_factor_min, log_scales, total, 0, orbits
 
     return march

@@ -50,11 +50,12 @@ from types import MappingProxyType
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..errors import ParameterError
 from ..perturbation import DEFAULT_ORDER as PERTURBATION_ORDER
+from ..perturbation import N_MODES as PERTURBATION_MODES
 from ..perturbation import perturbation_eigenvalues, perturbation_modes
 from ..system import TetherSystem
-from ..validation import check_choice, check_integer
+from ..validation import check_choice, check_instance, check_integer, check_vector
+from . import legendre, shooting, spectral
 from .legendre import (
     DEGREE_STEP,
     GUARD_DIGITS,
@@ -62,7 +63,7 @@ from .legendre import (
     legendre_eigenvalues,
     legendre_modes,
 )
-from .problem import MASS_RATIO_RANGE, inner_product_rule
+from .problem import MASS_RATIO_RANGE, MAX_QUAD, inner_product_rule
 from .shooting import (
     BRACKET_POINTS_PER_MODE,
     FROBENIUS_TERMS,
@@ -73,6 +74,8 @@ from .shooting import (
     shooting_modes,
 )
 from .spectral import (
+    DEGREES_PER_MODE,
+    MAX_DEGREE,
     SPECTRAL_DEGREES,
     SPECTRAL_TOLERANCE,
     convergence_factor,
@@ -80,14 +83,21 @@ from .spectral import (
     spectral_modes,
 )
 
+MAX_POINTS = 100_000
+"""Most abscissae of :func:`eigenfunctions` (Ψ holds n_modes × points floats)."""
+
 __all__ = [
     "APPROXIMATIONS",
     "BRACKET_POINTS_PER_MODE",
+    "DEGREES_PER_MODE",
     "DEGREE_STEP",
     "FROBENIUS_TERMS",
     "GUARD_DIGITS",
     "LEGENDRE_DIGITS",
     "MASS_RATIO_RANGE",
+    "MAX_DEGREE",
+    "MAX_POINTS",
+    "MAX_QUAD",
     "METHODS",
     "NEWTON_ITERATIONS",
     "NEWTON_STEP",
@@ -132,6 +142,9 @@ class Solver:
         False for an approximation valid for some systems only (:data:`APPROXIMATIONS`).
     option : str
         The keyword of :func:`eigenvalues` and :func:`eigenfunctions` passed on as ``option``.
+    max_modes : int
+        The most modes it computes (n_modes in 1…max_modes; a limit of accuracy, time or the
+        series' coverage, see each module's MAX_MODES).
     """
 
     name: str
@@ -139,16 +152,45 @@ class Solver:
     modes: Callable[..., tuple[NDArray[np.float64], NDArray[np.float64]]]
     exact: bool
     option: str
+    max_modes: int
 
 
 SOLVERS: Mapping[str, Solver] = MappingProxyType(
     {
         solver.name: solver
         for solver in (
-            Solver("spectral", spectral_eigenvalues, spectral_modes, True, "degree"),
-            Solver("shooting", shooting_eigenvalues, shooting_modes, True, "rtol"),
-            Solver("legendre", legendre_eigenvalues, legendre_modes, True, "digits"),
-            Solver("perturbation", perturbation_eigenvalues, perturbation_modes, False, "order"),
+            Solver(
+                "spectral",
+                spectral_eigenvalues,
+                spectral_modes,
+                True,
+                "degree",
+                spectral.MAX_MODES,
+            ),
+            Solver(
+                "shooting",
+                shooting_eigenvalues,
+                shooting_modes,
+                True,
+                "rtol",
+                shooting.MAX_MODES,
+            ),
+            Solver(
+                "legendre",
+                legendre_eigenvalues,
+                legendre_modes,
+                True,
+                "digits",
+                legendre.MAX_MODES,
+            ),
+            Solver(
+                "perturbation",
+                perturbation_eigenvalues,
+                perturbation_modes,
+                False,
+                "order",
+                PERTURBATION_MODES,
+            ),
         )
     }
 )
@@ -244,12 +286,13 @@ def eigenvalues(
     system : TetherSystem
         The tethered system (ρL > 0; any end mass m ≥ 0).
     n_modes : int
-        Number of modes (≥ 1).
+        Number of modes, 1…the solver's ``max_modes`` (:data:`SOLVERS`: spectral 200, shooting
+        400, legendre 50, perturbation 6).
     method : {"spectral", "shooting", "legendre", "perturbation"}
         Solver, a name in :data:`SOLVERS` (see the package docstring).
     degree : int
-        ``spectral`` only: polynomial degree of the Galerkin basis (≥ n_modes); None chooses
-        it from :func:`convergence_factor`.
+        ``spectral`` only: polynomial degree of the Galerkin basis (n_modes…:data:`MAX_DEGREE`);
+        None chooses it from :func:`convergence_factor` and n_modes.
     rtol : float
         ``shooting`` only: integration tolerance, in [1e-13, 1e-6].
     digits : int
@@ -295,9 +338,10 @@ def eigenfunctions(
     system, n_modes, method, degree, rtol, digits, order
         As for :func:`eigenvalues`.
     sigma : array_like, optional
-        One-dimensional abscissae in [σ_B, σ_S], units of L; default ``n_points`` equally spaced.
+        One-dimensional abscissae in [σ_B, σ_S], units of L, at most :data:`MAX_POINTS`; default
+        ``n_points`` equally spaced.
     n_points : int
-        Number of default abscissae (≥ 2).
+        Number of default abscissae, 2…:data:`MAX_POINTS`.
 
     Returns
     -------
@@ -312,11 +356,11 @@ def eigenfunctions(
     """
     n_modes = check_integer("n_modes", n_modes, 1)
     solver = _solver(method)
+    check_instance("system", system, TetherSystem)
     if sigma is None:
-        sigma = np.linspace(system.sigma_b, system.sigma_s, check_integer("n_points", n_points, 2))
-    sigma = system.tether_abscissa(sigma)
-    if sigma.ndim != 1:
-        raise ParameterError(f"sigma must be one-dimensional, got shape {sigma.shape}")
+        points = check_integer("n_points", n_points, 2, MAX_POINTS)
+        sigma = np.linspace(system.sigma_b, system.sigma_s, points)
+    sigma = system.tether_abscissa(check_vector("sigma", sigma, max_size=MAX_POINTS))
     options = {"degree": degree, "rtol": rtol, "digits": digits, "order": order}
     lambdas, psi = solver.modes(system, n_modes, sigma, options[solver.option])
     sigma.setflags(write=False)

@@ -18,7 +18,7 @@ from scipy.special import lpmv
 
 from ..errors import IntegrationError
 from ..system import TetherSystem
-from ..validation import check_integer
+from ..validation import check_array, check_integer
 from .problem import ModeProblem
 
 LEGENDRE_DIGITS = 30
@@ -26,6 +26,10 @@ LEGENDRE_DIGITS = 30
 
 GUARD_DIGITS = 5
 """Legendre: extra working digits, so that the roots are good to the digits asked for."""
+
+MAX_MODES = 50
+"""Legendre: most modes, a time limit: mpmath's Ferrers functions cost about 0.3 s per root near
+mode 50 with an end mass at 30 digits (some 15 s for all 50; a free end is 50× faster)."""
 
 DEGREE_STEP = 1.0 / 32.0
 """Legendre: spacing in ν of the double-precision scan that brackets the roots."""
@@ -148,6 +152,10 @@ def _legendre_degrees(problem: ModeProblem, x_s, x_b, n_modes: int) -> list:
     return degrees
 
 
+def _check_modes(n_modes: int) -> int:
+    return check_integer("n_modes", n_modes, 1, MAX_MODES, what="legendre solver")
+
+
 def _check_digits(digits: int) -> int:
     return check_integer("digits", digits, 15, 1000)
 
@@ -165,7 +173,7 @@ def legendre_eigenvalues(
     system : TetherSystem
         The tethered system (ρL > 0; any end mass m ≥ 0).
     n_modes : int
-        Number of modes (≥ 1).
+        Number of modes, 1…:data:`MAX_MODES`.
     digits : int
         Decimal digits the roots are good to, in [15, 1000].
 
@@ -175,7 +183,7 @@ def legendre_eigenvalues(
         λ_1…λ_n, dimensionless, accurate to ``digits`` significant digits (they carry the
         working precision).
     """
-    n_modes, digits = check_integer("n_modes", n_modes, 1), _check_digits(digits)
+    n_modes, digits = _check_modes(n_modes), _check_digits(digits)
     problem = ModeProblem.of(system)
     with mpmath.workdps(digits + GUARD_DIGITS):
         x_s, x_b, _ = _legendre_ends(system)
@@ -203,10 +211,10 @@ def legendre_modes(
         λ_1…λ_n rounded to double precision, shape (n,), and Ψ_i(σ), shape (n,) + shape of σ,
         dimensionless.
     """
-    n_modes = check_integer("n_modes", n_modes, 1)
+    n_modes = _check_modes(n_modes)
     problem = ModeProblem.of(system)
     digits = _check_digits(digits)
-    points = system.tether_abscissa(sigma)
+    points = system.tether_abscissa(check_array("sigma", sigma))
     with mpmath.workdps(digits + GUARD_DIGITS):
         x_s, x_b, sigma_eq = _legendre_ends(system)
         degrees = _legendre_degrees(problem, x_s, x_b, n_modes)

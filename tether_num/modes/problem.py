@@ -19,11 +19,14 @@ from numpy.typing import NDArray
 
 from ..errors import ParameterError
 from ..system import TetherSystem
-from ..validation import check_integer
+from ..validation import check_instance, check_integer
 
 MASS_RATIO_RANGE = (1e-6, 1e6)
 """Range of M/ρL, and upper bound of m/ρL, over which the solvers are checked to agree (within
 1e-9 at the ends of the range, 1e-12 or better inside; SEDSAT has M/ρL ≈ 4.8)."""
+
+MAX_QUAD = 1000
+"""Most Gauss nodes of :func:`inner_product_rule` (numpy builds them from a dense matrix)."""
 
 
 @dataclass(frozen=True)
@@ -49,7 +52,7 @@ class ModeProblem:
     @classmethod
     def of(cls, system: TetherSystem) -> ModeProblem:
         """The problem of ``system``; ParameterError for ρL = 0 or a mass ratio out of range."""
-        sat_ratio, end_ratio = system.mass_ratios
+        sat_ratio, end_ratio = check_instance("system", system, TetherSystem).mass_ratios
         low, high = MASS_RATIO_RANGE
         if not low <= sat_ratio <= high:
             raise ParameterError(
@@ -123,11 +126,11 @@ def inner_product_rule(system: TetherSystem, n_quad: int = 64) -> tuple[NDArray,
     system : TetherSystem
         The tethered system (ρL > 0).
     n_quad : int
-        Number of Gauss nodes (≥ 1).
+        Number of Gauss nodes, 1…:data:`MAX_QUAD`.
 
     Returns
     -------
     (ndarray, ndarray)
         Nodes σ_k (units of L) and weights w_k (units of L, i.e. of ρL).
     """
-    return ModeProblem.of(system).inner_product_rule(check_integer("n_quad", n_quad, 1))
+    return ModeProblem.of(system).inner_product_rule(check_integer("n_quad", n_quad, 1, MAX_QUAD))

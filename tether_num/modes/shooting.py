@@ -23,7 +23,7 @@ from scipy.integrate import solve_ivp
 
 from ..errors import IntegrationError
 from ..system import TetherSystem
-from ..validation import check_integer, check_number
+from ..validation import check_array, check_integer, check_number
 from .problem import ModeProblem
 
 SHOOTING_RTOL = 1e-13
@@ -37,6 +37,9 @@ NEWTON_STEP = 1e-7
 
 NEWTON_ITERATIONS = 30
 """Shooting: largest number of safeguarded Newton iterations."""
+
+MAX_MODES = 400
+"""Shooting: most modes (the work grows like n²: 400 modes take 5–10 s at SEDSAT)."""
 
 FROBENIUS_TERMS = 40
 """Shooting, free end: terms of the bounded series about σ_B (each term is ≤ 3/8 of the last)."""
@@ -147,6 +150,10 @@ def _mismatch_angle(problem: ModeProblem, lam: NDArray, gap: float, rtol: float)
     return sol.y[: lam.size, -1] - sol.y[lam.size :, -1]
 
 
+def _check_modes(n_modes: int) -> int:
+    return check_integer("n_modes", n_modes, 1, MAX_MODES, what="shooting solver")
+
+
 def _check_rtol(rtol: float) -> float:
     return check_number("rtol", rtol, 1e-13, 1e-6)
 
@@ -166,7 +173,7 @@ def shooting_eigenvalues(
     system : TetherSystem
         The tethered system (ρL > 0; any end mass m ≥ 0).
     n_modes : int
-        Number of modes (≥ 1).
+        Number of modes, 1…:data:`MAX_MODES`.
     rtol : float
         Relative and absolute tolerance of the integration, in [1e-13, 1e-6].
 
@@ -180,7 +187,7 @@ def shooting_eigenvalues(
     IntegrationError
         If a mode cannot be bracketed or the iteration does not converge.
     """
-    n_modes = check_integer("n_modes", n_modes, 1)
+    n_modes = _check_modes(n_modes)
     return _shoot(ModeProblem.of(system), n_modes, _check_rtol(rtol))
 
 
@@ -250,10 +257,10 @@ def shooting_modes(
     (ndarray, ndarray)
         λ_1…λ_n, shape (n,), and Ψ_i(σ), shape (n,) + shape of σ, dimensionless.
     """
-    n_modes = check_integer("n_modes", n_modes, 1)
+    n_modes = _check_modes(n_modes)
     problem = ModeProblem.of(system)
     lambdas = _shoot(problem, n_modes, _check_rtol(rtol))
-    points = system.tether_abscissa(sigma)
+    points = system.tether_abscissa(check_array("sigma", sigma))
     sigma = points.ravel()
     gap = _matching_gap(problem, problem.search_limit(n_modes))
 

@@ -16,14 +16,26 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import eigh
 
 from ..system import TetherSystem
-from ..validation import check_integer
+from ..validation import check_array, check_integer
 from .problem import ModeProblem, gauss_legendre
 
 SPECTRAL_TOLERANCE = 1e-14
 """Spectral: predicted relative eigenvalue error that sets the automatic polynomial degree."""
 
 SPECTRAL_DEGREES = (24, 160)
-"""Spectral: smallest and largest automatic polynomial degree."""
+"""Spectral: bounds of the degree set by :func:`convergence_factor` for the tolerance, before the
+modes' own resolution (:data:`DEGREES_PER_MODE`) is added."""
+
+DEGREES_PER_MODE = 2
+"""Spectral: polynomial degrees added per mode, to resolve the oscillations of the highest one.
+Measured at SEDSAT: mode n is good to 1e-11 from degree ≈ 1.4 n + 10 with a free end and
+≈ 1.8 n + 10 with end masses of 10 and 1000 kg."""
+
+MAX_MODES = 200
+"""Spectral: most modes (automatic degree up to 160 + 400; a dense eigenproblem of that size)."""
+
+MAX_DEGREE = 1000
+"""Spectral: largest polynomial degree, automatic or given."""
 
 
 def convergence_factor(system: TetherSystem) -> float:
@@ -56,13 +68,19 @@ def _log_bernstein(problem: ModeProblem) -> float:
     return math.log1p(d + math.sqrt(d * d + 2.0 * d))
 
 
+def _check_modes(n_modes: int) -> int:
+    return check_integer("n_modes", n_modes, 1, MAX_MODES, what="spectral solver")
+
+
 def _degree(problem: ModeProblem, n_modes: int, degree: int | None) -> int:
-    """``degree`` checked (≥ n_modes), or for None the degree at which the predicted eigenvalue
-    error ρ^{−2N} reaches SPECTRAL_TOLERANCE, within SPECTRAL_DEGREES."""
+    """``degree`` checked (n_modes…MAX_DEGREE), or for None the degree at which the predicted
+    eigenvalue error ρ^{−2N} reaches SPECTRAL_TOLERANCE, within SPECTRAL_DEGREES, plus
+    DEGREES_PER_MODE per mode."""
     if degree is not None:
-        return check_integer("degree", degree, n_modes)
+        return check_integer("degree", check_integer("degree", degree, n_modes), high=MAX_DEGREE)
     wanted = -math.log(SPECTRAL_TOLERANCE) / (2.0 * _log_bernstein(problem))
-    return int(min(max(math.ceil(wanted), SPECTRAL_DEGREES[0], n_modes), SPECTRAL_DEGREES[1]))
+    low, high = SPECTRAL_DEGREES
+    return int(min(max(math.ceil(wanted), low), high)) + DEGREES_PER_MODE * n_modes
 
 
 @lru_cache(maxsize=32)
@@ -108,17 +126,17 @@ def spectral_eigenvalues(
     system : TetherSystem
         The tethered system (ρL > 0; any end mass m ≥ 0).
     n_modes : int
-        Number of modes (≥ 1).
+        Number of modes, 1…:data:`MAX_MODES`.
     degree : int, optional
-        Polynomial degree N of the basis (≥ n_modes); None picks the degree where the predicted
-        error reaches 1e-14, between 24 and 160.
+        Polynomial degree N of the basis, n_modes…:data:`MAX_DEGREE`; None picks the degree where
+        the predicted error reaches 1e-14 (between 24 and 160) plus 2 per mode.
 
     Returns
     -------
     ndarray, shape (n_modes,)
         λ_1…λ_n, dimensionless.
     """
-    n_modes = check_integer("n_modes", n_modes, 1)
+    n_modes = _check_modes(n_modes)
     problem = ModeProblem.of(system)
     return _galerkin(problem, n_modes, _degree(problem, n_modes, degree))[0]
 
@@ -140,11 +158,11 @@ def spectral_modes(
     (ndarray, ndarray)
         λ_1…λ_n, shape (n,), and Ψ_i(σ), shape (n,) + shape of σ, dimensionless.
     """
-    n_modes = check_integer("n_modes", n_modes, 1)
+    n_modes = _check_modes(n_modes)
     problem = ModeProblem.of(system)
     degree = _degree(problem, n_modes, degree)
     lambdas, coefficients = _galerkin(problem, n_modes, degree)
-    t = 2.0 * (system.tether_abscissa(sigma) - problem.sigma_b) - 1.0
+    t = 2.0 * (system.tether_abscissa(check_array("sigma", sigma)) - problem.sigma_b) - 1.0
     psi = (legendre_series.legvander(t.ravel(), degree) @ coefficients).T
     psi = psi / coefficients.sum(axis=0)[:, None]  # P_k(1) = 1: Ψ(σ_S) = Σ c_k
     return lambdas, psi.reshape((n_modes,) + t.shape)
