@@ -238,7 +238,8 @@ def test_numba_and_numpy_integrators_give_the_same_envelopes():
 
 
 def test_result_dictionary_shape():
-    r = stability(SEDSAT, 55.0, orbits=3, n_modes=2)
+    with pytest.warns(ValidityWarning, match="too few orbits"):
+        r = stability(SEDSAT, 55.0, orbits=3, n_modes=2)
     out = r.to_dict()
     assert out["orbits"] == 3 and len(out["lambda"]) == 2
     for key in ("envelope", "growth_per_orbit", "verdict"):
@@ -259,8 +260,9 @@ def test_slack_tether_is_flagged():
 
 def test_sweep_with_an_executor_matches_serial():
     options = dict(orbits=3, n_modes=2)
-    serial = stability_sweep(SEDSAT, [0.0, 5.0], [52.0], progress=False, **options)
-    with ThreadPoolExecutor(2) as pool:
+    with pytest.warns(ValidityWarning, match="invalid in 2 of 2 cases: too few orbits"):
+        serial = stability_sweep(SEDSAT, [0.0, 5.0], [52.0], progress=False, **options)
+    with ThreadPoolExecutor(2) as pool, pytest.warns(ValidityWarning, match="too few orbits"):
         parallel = stability_sweep(
             SEDSAT, [0.0, 5.0], [52.0], executor=pool, progress=False, **options
         )

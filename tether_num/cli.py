@@ -45,6 +45,7 @@ MAX_CASES = 10_000
 
 LIBRARY_NAMES = {
     "end_mass_kg": "m",
+    "end_masses_kg": "m",
     "theta_m_deg": "theta_m",
     "delta_deg": "delta",
     "nu_c_deg": "nu_c",
@@ -906,13 +907,14 @@ def option_names(command: str) -> dict[str, str]:
 
 
 def name_options(message: str, command: str) -> str:
-    """``message`` with each ``name = `` of an argument of ``command`` written ``--option = ``."""
+    """``message`` with each ``name = `` (or ``name[k] = ``, an element of a list) of an argument
+    of ``command`` written ``--option = ``."""
     options = option_names(command)
 
     def option(match: re.Match) -> str:
-        return options.get(match[1], match[1]) + " = "
+        return options[match[1]] + " = " if match[1] in options else match[0]
 
-    return re.sub(r"(?<![\w-])([A-Za-z_]\w*) = ", option, message)
+    return re.sub(r"(?<![\w-])([A-Za-z_]\w*)(?:\[\d+\])? = ", option, message)
 
 
 def non_finite_key(payload: Any, path: str = "") -> str | None:

@@ -194,8 +194,8 @@ def check_vector(
 
 
 def _brief(value: Any) -> str:
-    """repr of ``value``, shortened to 60 characters for a message."""
-    text = repr(value)
+    """repr of ``value`` (a numpy scalar as its Python number), shortened to 60 characters."""
+    text = repr(value.item() if isinstance(value, np.generic) else value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
