@@ -249,7 +249,9 @@ def test_injection_lifetimes():
         "ideal_days",
         "method",
         "valid",
+        "flags",
     }
+    assert out["flags"] == [] and out["valid"] is True
     assert out["g_orbit_days"] == pytest.approx(king_hele(first.orbit, SEDSAT).lifetime_days)
     # near the second apogee the second cut raises the perigee: the ideal bounds the two cuts,
     # which outlive the one-cut baseline, which outlives G's own orbit

@@ -204,6 +204,7 @@ def test_cli_orbit_lifetime_block(capsys):
         "ideal_days",
         "method",
         "valid",
+        "flags",
     }
     assert out["method"] == "king-hele" and out["valid"] is True
 

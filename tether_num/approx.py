@@ -29,7 +29,7 @@ from .constants import R_E_KM
 from .injection import FirstCut, SecondCut, first_cut, pendulum_rate, second_cut
 from .sweep import parallel_map
 from .system import TetherSystem
-from .validation import check_choice
+from .validation import check_choice, check_instance, check_integer, check_vector
 
 ORDERS = tuple(PENDULUM_RELEASE)
 """Truncation orders of the pendulum release (first cut, one cut): 1, 2, 3."""
@@ -75,7 +75,7 @@ class ApproximateOrbit:
 
 
 def _check_order(order: int) -> int:
-    return check_choice("order", order, ORDERS)
+    return check_choice("order", check_integer("order", order), ORDERS)
 
 
 def _dimensional(system: TetherSystem, expansion: tuple, order: int) -> ApproximateOrbit:
@@ -97,6 +97,7 @@ def _pendulum_release(
 
 def approximate_first_cut(first: FirstCut, order: int = 1) -> ApproximateOrbit:
     """G's orbit after the first cut from its ε-expansion (ε = OG/(2 R_O)) truncated at ``order``."""
+    check_instance("first", first, FirstCut)
     return _pendulum_release(first.system, first.system.og_km, first.u, first.delta_deg, order)
 
 
@@ -113,6 +114,7 @@ def approximate_one_cut(
     order : int
         Truncation order, 1, 2 or 3.
     """
+    check_instance("system", system, TetherSystem)
     return _pendulum_release(
         system, system.length_km, pendulum_rate(theta_m_deg, delta_deg), delta_deg, order
     )
@@ -123,6 +125,7 @@ def approximate_second_cut(second: SecondCut, order: int = 1) -> ApproximateOrbi
 
     Uses order min(``order``, 2): the second cut is expanded to ε² only.
     """
+    check_instance("second", second, SecondCut)
     used = min(_check_order(order), max(SECOND_CUT_ORDERS))
     first, system = second.first, second.first.system
     expansion = SECOND_CUT[used](
@@ -260,7 +263,8 @@ class ApproximationErrors:
 def _case_errors(case: tuple) -> dict[str, dict[int, np.ndarray]]:
     """Errors of one (L, θ_M, δ) case over all ν_c; a module-level function so workers can run it."""
     parameters, theta_m_deg, delta_deg, nu_c_deg = case
-    second = second_cut(first_cut(TetherSystem(**parameters), theta_m_deg, delta_deg), nu_c_deg)
+    first = first_cut(TetherSystem(**parameters), theta_m_deg, delta_deg)
+    second = second_cut(first, nu_c_deg, warn=False)  # the geometry compared holds either way
     exact = exact_values(second)
     errors: dict[str, dict[int, np.ndarray]] = {key: {} for key in exact}
     for order in ORDERS:
@@ -305,9 +309,15 @@ def compare_approximations(
     -------
     ApproximationErrors
     """
+    check_instance("system", system, TetherSystem)
     lengths, thetas, deltas, nus = (
-        np.atleast_1d(np.asarray(x, dtype=float))
-        for x in (lengths_km, theta_m_deg, delta_deg, nu_c_deg)
+        np.atleast_1d(check_vector(name, x))
+        for name, x in (
+            ("lengths_km", lengths_km),
+            ("theta_m_deg", theta_m_deg),
+            ("delta_deg", delta_deg),
+            ("nu_c_deg", nu_c_deg),
+        )
     )
     systems = [system.replace(length_km=length) for length in lengths]
     cases = [(s.parameters(), th, de, nus) for s in systems for th in thetas for de in deltas]

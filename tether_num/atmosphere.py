@@ -31,9 +31,21 @@ from numpy.typing import ArrayLike
 from scipy.interpolate import CubicSpline
 
 from .errors import ParameterError, ValidityWarning
+from .validation import check_number
 
 KG_M3_TO_KG_KM3 = 1e9
 """Density conversion: 1 kg/m³ = 1e9 kg/km³."""
+
+EXOSPHERIC_TEMPERATURE_RANGE_K = (500.0, 2500.0)
+"""Exospheric temperatures T_e the exponential model accepts, K: the thermosphere's range, from
+≈ 600 K at deep solar minimum to ≈ 2000 K in severe storms, with some margin. Far outside it the
+model's scale heights (18 km at 180 km for 500 K) mean nothing."""
+
+F107_RANGE_SFU = (50.0, 500.0)
+"""F10.7 solar flux accepted by the NRLMSIS wrapper, sfu (observed daily values: ≈ 60–450)."""
+
+AP_RANGE = (0.0, 400.0)
+"""Geomagnetic Ap index accepted by the NRLMSIS wrapper (the Ap scale ends at 400)."""
 
 
 @runtime_checkable
@@ -119,7 +131,7 @@ class ExponentialAtmosphere(_BoundedAtmosphere):
     Parameters
     ----------
     temperature_K : float
-        Exospheric temperature T_e, K (> 0).
+        Exospheric temperature T_e, K, in [500, 2500] (:data:`EXOSPHERIC_TEMPERATURE_RANGE_K`).
     h_min_km, h_max_km : float
         Validity range, km (default 180–500 km).
     """
@@ -129,8 +141,16 @@ class ExponentialAtmosphere(_BoundedAtmosphere):
     def __init__(
         self, temperature_K: float = 900.0, h_min_km: float = 180.0, h_max_km: float = 500.0
     ) -> None:
-        if not (math.isfinite(temperature_K) and temperature_K > 0):
-            raise ParameterError(f"temperature_K = {temperature_K!r} is out of range: allowed > 0")
+        low, high = EXOSPHERIC_TEMPERATURE_RANGE_K
+        if not (
+            isinstance(temperature_K, (int, float, np.integer, np.floating))
+            and not isinstance(temperature_K, bool)
+            and low <= temperature_K <= high
+        ):
+            raise ParameterError(
+                f"exospheric temperature temperature_K = {temperature_K!r} K is out of range: "
+                f"the exponential atmosphere allows [{low:g}, {high:g}] K"
+            )
         _check_range(h_min_km, h_max_km)
         if 27.0 - 0.012 * (2.0 * h_max_km - 375.0) <= 0:
             raise ParameterError(
@@ -182,14 +202,9 @@ class IsothermalAtmosphere(_BoundedAtmosphere):
         h_min_km: float = 0.0,
         h_max_km: float = math.inf,
     ) -> None:
-        if not (math.isfinite(density_kg_km3) and density_kg_km3 > 0):
-            raise ParameterError(
-                f"density_kg_km3 = {density_kg_km3!r} is out of range: allowed > 0"
-            )
-        if not (math.isfinite(scale_height_km) and scale_height_km > 0):
-            raise ParameterError(
-                f"scale_height_km = {scale_height_km!r} is out of range: allowed > 0"
-            )
+        check_number("density_kg_km3", density_kg_km3, 0.0, closed=False)
+        check_number("reference_height_km", reference_height_km)
+        check_number("scale_height_km", scale_height_km, 0.0, closed=False)
         _check_range(h_min_km, h_max_km)
         self.rho_ref_kg_km3 = float(density_kg_km3)
         self.h_ref_km = float(reference_height_km)
@@ -221,9 +236,9 @@ class MsisAtmosphere(_BoundedAtmosphere):
     Parameters
     ----------
     f107_sfu : float
-        Daily F10.7 solar flux of the previous day, sfu (> 0).
+        Daily F10.7 solar flux of the previous day, sfu, in [50, 500].
     ap : float
-        Daily geomagnetic Ap index (≥ 0).
+        Daily geomagnetic Ap index, in [0, 400].
     f107a_sfu : float, optional
         81-day mean F10.7, sfu; defaults to ``f107_sfu``.
     date : str
@@ -261,14 +276,9 @@ class MsisAtmosphere(_BoundedAtmosphere):
             ) from exc
         f107a_sfu = f107_sfu if f107a_sfu is None else f107a_sfu
         for name, value in (("f107_sfu", f107_sfu), ("f107a_sfu", f107a_sfu)):
-            if not (math.isfinite(value) and value > 0):
-                raise ParameterError(f"{name} = {value!r} is out of range: allowed > 0")
-        if not (math.isfinite(ap) and ap >= 0):
-            raise ParameterError(f"ap = {ap!r} is out of range: allowed >= 0")
-        if not 0 <= inclination_deg <= 180:
-            raise ParameterError(
-                f"inclination_deg = {inclination_deg!r} is out of range: allowed [0, 180]"
-            )
+            check_number(name, value, *F107_RANGE_SFU)
+        check_number("ap", ap, *AP_RANGE)
+        check_number("inclination_deg", inclination_deg, 0.0, 180.0)
         _check_range(h_min_km, h_max_km)
         if h_min_km < 0 or h_max_km > 1000:
             raise ParameterError(
@@ -311,7 +321,12 @@ class MsisAtmosphere(_BoundedAtmosphere):
 
 
 def _check_range(h_min_km: float, h_max_km: float) -> None:
-    if not (math.isfinite(h_min_km) and h_min_km < h_max_km):
+    check_number("h_min_km", h_min_km)
+    if isinstance(h_max_km, bool) or not isinstance(
+        h_max_km, (int, float, np.integer, np.floating)
+    ):
+        raise ParameterError(f"h_max_km = {h_max_km!r} is not a number")
+    if not h_min_km < h_max_km:
         raise ParameterError(
             f"validity range [{h_min_km!r}, {h_max_km!r}] km is empty or not "
             f"finite at the bottom: allowed h_min_km < h_max_km"

@@ -268,8 +268,12 @@ def _run_orbit(args: argparse.Namespace) -> tuple[dict, str]:
                     ("e_s", second.e_s, ""),
                     ("perigee height", second.h_ps_km, "km"),
                     ("apogee height", second.h_as_km, "km"),
+                    ("min tension factor G", second.tension_factor_min, ""),
                 ]
             ),
+            "  the tether goes SLACK between the cuts: this orbit is not valid"
+            if second.slack
+            else "  the tether stays taut between the cuts",
             "satellite after a single cut (baseline):",
             _format_table(
                 [

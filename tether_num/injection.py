@@ -19,17 +19,22 @@ cut, and :func:`ideal_cut` the limit of the "14L rule" (θ_M = 90°, δ = 0, sec
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+import warnings
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.integrate import OdeSolution, solve_ivp
 
 from ._results import jsonable, scalar_or_array
 from .constants import MU_KM3_S2, R_E_KM
-from .errors import IntegrationError, ParameterError
+from .errors import IntegrationError, ParameterError, ValidityWarning
 from .kepler import Elements, check_above_surface, elements
 from .system import TetherSystem
-from .validation import check_eccentricity, check_number
+from .validation import check_eccentricity, check_instance, check_number, check_vector
+
+if TYPE_CHECKING:
+    from .tension import SlackCheck
 
 LIBRATION_RTOL = 1e-12
 """Default relative tolerance of the libration integration (DOP853)."""
@@ -39,6 +44,21 @@ LIBRATION_ATOL = 1e-12
 
 DEFAULT_SPAN_DEG = 720.0
 """Default end of the libration integration: two orbits of G (ν = 4π)."""
+
+MAX_LIBRATION_ORBITS = 100
+"""Longest libration integrated, in orbits of G (ν_end − ν_0 ≤ 100 · 360° = 36000°). At the default
+tolerances DOP853 takes about 72 steps per orbit, ≈ 7 ms and 70 kB of dense output per orbit on
+one core: 100 orbits cost under a second, and a runaway span (ν_c = 1e7°) is refused up front
+instead of running for minutes."""
+
+RTOL_RANGE = (1e-13, 1e-2)
+"""Allowed relative tolerance of the libration integration (scipy's floor is 100 ε ≈ 2.2e-14)."""
+
+ATOL_RANGE = (1e-15, 1e-2)
+"""Allowed absolute tolerance of the libration integration (> 0: θ passes through zero)."""
+
+MAX_CUTS = 1_000_000
+"""Most second cuts evaluated in one call (arrays of ν_c): about 0.5 GB of temporaries at the limit."""
 
 
 def pendulum_rate(theta_m_deg: float, delta_deg: float) -> float:
@@ -110,7 +130,7 @@ class Orbit:
     @property
     def mean_motion_rad_s(self) -> float | np.ndarray:
         """Mean motion n = sqrt(μ/a³), rad/s."""
-        return np.sqrt(MU_KM3_S2 / self.a_km**3)
+        return np.sqrt(MU_KM3_S2 / self.a_km) / self.a_km
 
     def radius_km(self, nu_rad: float | np.ndarray) -> float | np.ndarray:
         """Orbital radius R(ν) = a(1 − e²)/(1 + e cos ν), km."""
@@ -250,6 +270,7 @@ def first_cut(system: TetherSystem, theta_m_deg: float = 60.0, delta_deg: float 
     OrbitError
         If G's orbit is not elliptic or its perigee is below the Earth's surface.
     """
+    check_instance("system", system, TetherSystem)
     u = pendulum_rate(theta_m_deg, delta_deg)
     return _first_cut_from_rate(system, float(theta_m_deg), float(delta_deg), u)
 
@@ -270,6 +291,7 @@ def one_cut(system: TetherSystem, theta_m_deg: float = 60.0, delta_deg: float = 
     Orbit
         The satellite's orbit.
     """
+    check_instance("system", system, TetherSystem)
     u = pendulum_rate(theta_m_deg, delta_deg)
     r, v = _pendulum_release(system, u, math.radians(delta_deg), system.length_km)
     return _orbit(elements(r, v), "the satellite after a single cut")
@@ -310,18 +332,33 @@ def integrate_libration(
     theta0_rad, dtheta0 : float
         Initial libration angle (rad) and rate dθ/dν.
     rtol, atol : float
-        Integration tolerances.
+        Integration tolerances, in [1e-13, 1e-2] and [1e-15, 1e-2].
 
     Returns
     -------
     scipy.integrate.OdeSolution
         Callable on any ν in [ν_0, ν_end]; returns (θ, θ').
+
+    Raises
+    ------
+    ParameterError
+        For a non-finite argument, tolerances out of range, or a span that does not run forward or
+        exceeds :data:`MAX_LIBRATION_ORBITS` orbits.
     """
     e = check_eccentricity(e)
+    nu0_rad, nu_end_rad = check_number("nu0_rad", nu0_rad), check_number("nu_end_rad", nu_end_rad)
+    theta0_rad, dtheta0 = check_number("theta0_rad", theta0_rad), check_number("dtheta0", dtheta0)
+    rtol, atol = check_number("rtol", rtol, *RTOL_RANGE), check_number("atol", atol, *ATOL_RANGE)
     if not nu_end_rad > nu0_rad:
         raise ParameterError(
             f"the libration must run forward: nu_end = {nu_end_rad!r} rad must "
             f"exceed nu_0 = {nu0_rad!r} rad"
+        )
+    if nu_end_rad - nu0_rad > 2.0 * math.pi * MAX_LIBRATION_ORBITS:
+        raise ParameterError(
+            f"the libration span nu_end - nu_0 = {math.degrees(nu_end_rad - nu0_rad):.6g} deg is "
+            f"too long: allowed at most {MAX_LIBRATION_ORBITS} orbits of G "
+            f"({360 * MAX_LIBRATION_ORBITS} deg) after the start"
         )
     sol = solve_ivp(
         libration_rhs,
@@ -357,6 +394,8 @@ class Libration:
     def state(self, nu_rad: float | np.ndarray) -> tuple:
         """(θ, θ') at true anomaly ν (rad; scalar or array within [ν_i, ν_end])."""
         nu = np.asarray(nu_rad, dtype=float)
+        if not np.all(np.isfinite(nu)):
+            raise ParameterError("nu must be finite numbers (rad)")
         if np.any(nu < self.first.nu_i_rad) or np.any(nu > self.nu_end_rad):
             raise ParameterError(
                 f"nu = {np.min(nu):.6g}..{np.max(nu):.6g} rad is outside the integrated span "
@@ -384,16 +423,23 @@ def libration(
     ----------
     first : FirstCut
     nu_end_deg : float
-        End of the integration, true anomaly of G in degrees (> ν_i); default two orbits (720°).
+        End of the integration, true anomaly of G in degrees (> ν_i, at most
+        :data:`MAX_LIBRATION_ORBITS` orbits after it); default two orbits (720°).
     rtol, atol : float
-        Integration tolerances.
+        Integration tolerances, in [1e-13, 1e-2] and [1e-15, 1e-2].
 
     Returns
     -------
     Libration
         Dense solution, evaluated at any number of ν by :meth:`Libration.state`.
+
+    Raises
+    ------
+    ParameterError
+        For ν_end not after ν_i or beyond the longest span, or tolerances out of range.
     """
-    nu_end = math.radians(float(nu_end_deg))
+    check_instance("first", first, FirstCut)
+    nu_end = math.radians(check_number("nu_end_deg", nu_end_deg))
     if not nu_end > first.nu_i_rad:
         raise ParameterError(
             f"nu_end_deg = {nu_end_deg!r} must exceed the true anomaly at the first "
@@ -421,6 +467,9 @@ class SecondCut:
         The satellite's final orbit (a_s, e_s).
     r_s_km, v_s_km_s : ndarray, shape (..., 2)
         Satellite state at the cut in G's local frame (radial, along-track), km, km/s.
+    tension : SlackCheck or None
+        Min of the tension factor G between the cuts (:func:`second_cut` sets it; None where no
+        libration was integrated, as for the ideal cut).
     """
 
     first: FirstCut
@@ -430,6 +479,17 @@ class SecondCut:
     orbit: Orbit
     r_s_km: np.ndarray = field(repr=False)
     v_s_km_s: np.ndarray = field(repr=False)
+    tension: SlackCheck | None = field(default=None, repr=False)
+
+    @property
+    def tension_factor_min(self) -> float | np.ndarray | None:
+        """Min of G over [ν_i, ν_c] (> 0: the tether stays taut), or None if not checked."""
+        return None if self.tension is None else self.tension.tension_factor_min
+
+    @property
+    def slack(self) -> bool | np.ndarray | None:
+        """True where the tether goes slack between the cuts (min G ≤ 0), or None if not checked."""
+        return None if self.tension is None else scalar_or_array(~np.asarray(self.tension.taut))
 
     @property
     def a_s_km(self) -> float | np.ndarray:
@@ -452,19 +512,11 @@ class SecondCut:
         return self.orbit.h_a_km
 
     def to_dict(self) -> dict:
-        """JSON-ready {nu_c_rad, theta_c_rad, dtheta_c, a_s_km, e_s, h_ps_km, h_as_km}."""
-        return {
-            key: jsonable(getattr(self, key))
-            for key in (
-                "nu_c_rad",
-                "theta_c_rad",
-                "dtheta_c",
-                "a_s_km",
-                "e_s",
-                "h_ps_km",
-                "h_as_km",
-            )
-        }
+        """JSON-ready {nu_c_rad, theta_c_rad, dtheta_c, a_s_km, e_s, h_ps_km, h_as_km}, and
+        {tension_factor_min, slack} where the tension was checked."""
+        keys = ("nu_c_rad", "theta_c_rad", "dtheta_c", "a_s_km", "e_s", "h_ps_km", "h_as_km")
+        checked = ("tension_factor_min", "slack") if self.tension is not None else ()
+        return {key: jsonable(getattr(self, key)) for key in keys + checked}
 
 
 def release_satellite(
@@ -478,10 +530,18 @@ def release_satellite(
     The satellite's state in G's local frame (radial, along-track) is
     r_S = (R(ν_c) + GS cos θ_c, GS sin θ_c) and
     v_S = ν̇(ν_c)(1 + θ'_c) GS (−sin θ_c, cos θ_c) + n a (e sin ν_c, 1 + e cos ν_c)/sqrt(1 − e²).
-    Broadcasts over array arguments.
+    Broadcasts over array arguments (numbers or 1-D arrays, finite).
     """
+    check_instance("first", first, FirstCut)
     nu, th, dth = np.broadcast_arrays(
-        *(np.asarray(x, dtype=float) for x in (nu_c_rad, theta_c_rad, dtheta_c))
+        *(
+            check_vector(name, x, max_size=MAX_CUTS)
+            for name, x in (
+                ("nu_c_rad", nu_c_rad),
+                ("theta_c_rad", theta_c_rad),
+                ("dtheta_c", dtheta_c),
+            )
+        )
     )
     gs, e = first.system.gs_km, first.e
     radius = first.orbit.radius_km(nu)
@@ -502,7 +562,11 @@ def release_satellite(
 
 
 def second_cut(
-    first: FirstCut, nu_c_deg: float | np.ndarray, libration_solution: Libration | None = None
+    first: FirstCut,
+    nu_c_deg: float | np.ndarray,
+    libration_solution: Libration | None = None,
+    *,
+    warn: bool = True,
 ) -> SecondCut:
     """Cut the tether at S at true anomaly ν_c: the satellite's final orbit.
 
@@ -510,18 +574,26 @@ def second_cut(
     ----------
     first : FirstCut
     nu_c_deg : float or array_like
-        True anomaly of G at the second cut, degrees (> ν_i); any number of values at once.
+        True anomaly of G at the second cut, degrees (> ν_i, at most
+        :data:`MAX_LIBRATION_ORBITS` orbits after it); a number or a 1-D array of up to
+        :data:`MAX_CUTS` values.
     libration_solution : Libration, optional
         A libration already integrated from ``first`` covering every ν_c; integrated here otherwise.
+    warn : bool
+        Issue the :class:`ValidityWarning` when the tether goes slack (the flag is set either way).
 
     Returns
     -------
     SecondCut
-        Scalars for a scalar ν_c, arrays otherwise.
+        Scalars for a scalar ν_c, arrays otherwise. Its :attr:`~SecondCut.tension_factor_min` is
+        the min of the tension factor G between the cuts and :attr:`~SecondCut.slack` flags
+        min G ≤ 0: the tether went slack, so the rigid libration (and the final orbit) does not
+        hold; a :class:`ValidityWarning` says where.
     """
-    nu_c = np.radians(np.asarray(nu_c_deg, dtype=float))
-    if nu_c.size == 0 or not np.all(np.isfinite(nu_c)):
-        raise ParameterError(f"nu_c_deg must be finite numbers, got {nu_c_deg!r}")
+    from .tension import slack_check
+
+    check_instance("first", first, FirstCut)
+    nu_c = np.radians(check_vector("nu_c_deg", nu_c_deg, max_size=MAX_CUTS))
     if np.any(nu_c <= first.nu_i_rad):
         raise ParameterError(
             f"nu_c = {np.degrees(np.min(nu_c)):.6g} deg is out of range: the second "
@@ -530,10 +602,27 @@ def second_cut(
         )
     if libration_solution is None:
         libration_solution = libration(first, math.degrees(float(np.max(nu_c))))
-    elif libration_solution.first is not first:
-        raise ParameterError("libration_solution was integrated from a different first cut")
+    else:
+        check_instance("libration_solution", libration_solution, Libration)
+        if libration_solution.first is not first:
+            raise ParameterError("libration_solution was integrated from a different first cut")
     theta_c, dtheta_c = libration_solution.state(nu_c)
-    return release_satellite(first, nu_c, theta_c, dtheta_c)
+    tension = slack_check(libration_solution, nu_c)
+    slack = ~np.asarray(tension.taut)
+    if warn and np.any(slack):
+        g_min = np.asarray(tension.tension_factor_min)
+        worst = np.argmin(g_min)
+        warnings.warn(
+            f"the tether goes slack between the cuts for {np.count_nonzero(slack)} of "
+            f"{slack.size} second cut(s): min tension factor G = {g_min.flat[worst]:.6g} at "
+            f"nu = {math.degrees(np.asarray(tension.nu_min_rad).flat[worst]):.6g} deg "
+            f"(theta_M = {first.theta_m_deg:g} deg is above the tension limit there); the rigid "
+            "libration and the final orbit do not hold",
+            ValidityWarning,
+            stacklevel=2,
+        )
+    cut = release_satellite(first, nu_c, theta_c, dtheta_c)
+    return replace(cut, tension=tension)
 
 
 SQRT3 = math.sqrt(3.0)
@@ -582,6 +671,7 @@ def ideal_cut(system: TetherSystem) -> IdealCut:
     The first cut at the bottom of a swing of amplitude 90° (u = √3, δ = 0); the second cut at G's
     apogee (ν_c = π) with the tether vertical and spinning forward at θ'_c = √3.
     """
+    check_instance("system", system, TetherSystem)
     first = _first_cut_from_rate(system, 90.0, 0.0, SQRT3)
     second = release_satellite(first, math.pi, 0.0, SQRT3)
     return IdealCut(first, second)

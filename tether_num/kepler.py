@@ -11,7 +11,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .constants import MU_KM3_S2, R_E_KM
-from .errors import OrbitError
+from .errors import OrbitError, ParameterError
+from .validation import check_number
 
 CIRCULAR_E = 1e-14
 """Below this eccentricity the apse line is undefined: the true anomaly is measured from +x."""
@@ -68,9 +69,11 @@ def elements(r: np.ndarray, v: np.ndarray, mu: float = MU_KM3_S2) -> Elements:
     ------
     OrbitError
         If the orbit is not elliptic (energy ≥ 0) or the motion is rectilinear.
+    ParameterError
+        If r or v is not a finite numeric array with a last axis of length 2, or μ is not > 0.
     """
-    r = np.asarray(r, dtype=float)
-    v = np.asarray(v, dtype=float)
+    mu = check_number("mu", mu, 0.0, closed=False)
+    r, v = (_plane_vectors(name, x) for name, x in (("r", r), ("v", v)))
     rn = np.hypot(r[..., 0], r[..., 1])
     v2 = v[..., 0] ** 2 + v[..., 1] ** 2
     rv = r[..., 0] * v[..., 0] + r[..., 1] * v[..., 1]
@@ -92,6 +95,17 @@ def elements(r: np.ndarray, v: np.ndarray, mu: float = MU_KM3_S2) -> Elements:
     if np.any(e >= 1):
         raise OrbitError(f"the orbit is not elliptic: e = {np.max(e):.6g} >= 1")
     return Elements(a=a, e=e, e_vec=e_vec, nu=nu, h=h)
+
+
+def _plane_vectors(name: str, x: np.ndarray) -> np.ndarray:
+    """``x`` as a float array of 2-vectors (last axis of length 2), every element finite."""
+    array = np.asarray(x)
+    if array.dtype.kind not in "iuf" or array.shape[-1:] != (2,) or not np.all(np.isfinite(array)):
+        raise ParameterError(
+            f"{name} must be finite numbers with a last axis of length 2, got shape "
+            f"{array.shape} of {array.dtype}"
+        )
+    return array.astype(float)
 
 
 def check_above_surface(el: Elements, what: str) -> None:

@@ -22,6 +22,10 @@ rotating atmosphere, with the drag parameter
 King-Hele's t_L is the time to complete decay, :func:`decay`'s the time until the perigee reaches
 the re-entry height (default 100 km); below it a satellite has hours left at most. Units: km, kg, s;
 lifetimes are also given in days.
+
+Both methods cap the lifetime at :data:`MAX_LIFETIME_YEARS` (10⁴ years): a longer one is returned
+as that bound, flagged invalid, and never integrated to the end. Every flag is named in
+:attr:`Lifetime.flags` and in the :class:`~tether_num.errors.ValidityWarning`.
 """
 
 from __future__ import annotations
@@ -40,8 +44,9 @@ from ._results import jsonable, scalar_or_array
 from .atmosphere import Atmosphere, ExponentialAtmosphere, height_span, heights_in_range
 from .constants import MU_KM3_S2, OMEGA_E_RAD_S, R_E_KM, SECONDS_PER_DAY
 from .errors import IntegrationError, OrbitError, ParameterError, ValidityWarning
-from .injection import Orbit, SecondCut, ideal_cut
+from .injection import MAX_CUTS, Orbit, SecondCut, ideal_cut
 from .system import TetherSystem
+from .validation import check_choice, check_instance, check_number, check_vector
 
 KING_HELE_MAX_E = 0.02
 """Largest eccentricity for which King-Hele's Eq. 3 is claimed accurate."""
@@ -52,6 +57,34 @@ REENTRY_HEIGHT_KM = 100.0
 ECCENTRIC_ANOMALY_INTERVALS = 256
 """Trapezoidal intervals N on [0, π] for the orbit means (a 2N-point periodic rule): relative error
 ~exp(−(2N)²/2z) for ρ ∝ exp(z cos E), below 1e-11 up to z = ae/H = 5000."""
+
+MAX_LIFETIME_YEARS = 1e4
+"""Longest lifetime the models are trusted for, years: over 10⁴ years the atmosphere, the solar cycle
+and every other perturbation have changed beyond recognition. Longer lifetimes are reported as
+this bound and flagged "beyond the model's range"."""
+
+MAX_LIFETIME_S = MAX_LIFETIME_YEARS * 365.25 * SECONDS_PER_DAY
+""":data:`MAX_LIFETIME_YEARS` in seconds."""
+
+REENTRY_HEIGHT_RANGE_KM = (0.0, 1000.0)
+"""Allowed re-entry heights, km."""
+
+MAX_DECAY_EVALUATIONS = 20_000
+"""Most evaluations of the orbit-averaged rates in one :func:`decay` (each ≈ 60 µs): ordinary decays
+need 200–1200, so this caps a run at about 1–2 s instead of letting a pathological one (e ≈ 0.9)
+run on for minutes."""
+
+MIN_DECAY_RATE_KM_S = 1e-100
+"""Below this |da/dt| the orbit outlives any bound (falling one scale height of ~50 km alone would
+take 1e101 s): the decay stops there, beyond the model's range. The floor also keeps dt/da ≤ 1e100,
+whose square the integrator's error norms must not overflow."""
+
+MAX_SEMIMAJOR_AXIS_KM = 1e9
+"""Largest semimajor axis given a lifetime, km: far beyond the Earth's sphere of influence
+(≈ 1e6 km) already, and a(1 + e) stays far from overflow."""
+
+MAX_NUMERICAL_ORBITS = 100
+"""Most orbits whose decay :func:`lifetime` integrates in one call (each 0.02–1.5 s)."""
 
 Method = Literal["king-hele", "numerical", "auto"]
 
@@ -75,10 +108,11 @@ def drag_parameter_km2_kg(
     ndarray
         δ_a = (A_s C_D/M)(1 − cos i Ω_E/n_s)², km²/kg.
     """
-    if not (math.isfinite(ballistic_kg_m2) and ballistic_kg_m2 > 0):
-        raise ParameterError(f"ballistic_kg_m2 = {ballistic_kg_m2!r} is out of range: allowed > 0")
+    ballistic_kg_m2 = check_number("ballistic_kg_m2", ballistic_kg_m2, 0.0, closed=False)
+    inclination_deg = check_number("inclination_deg", inclination_deg, 0.0, 180.0)
     area_per_mass_km2_kg = 1.0 / (ballistic_kg_m2 * 1e6)
-    n = np.sqrt(MU_KM3_S2 / np.asarray(a_km, dtype=float) ** 3)
+    a = check_vector("a_km", a_km, R_E_KM, MAX_SEMIMAJOR_AXIS_KM, closed=(False, True))
+    n = np.sqrt(MU_KM3_S2 / a) / a
     return (
         area_per_mass_km2_kg
         * (1.0 - math.cos(math.radians(inclination_deg)) * OMEGA_E_RAD_S / n) ** 2
@@ -139,13 +173,18 @@ class Lifetime:
     method : str
         "king-hele" or "numerical".
     valid : bool or ndarray
-        True where the method and the atmosphere model are within their validity ranges.
+        True where the method and the atmosphere model are within their validity ranges and the
+        lifetime is within :data:`MAX_LIFETIME_YEARS`.
+    flags : tuple of str
+        What made some lifetime invalid, in words ("perigee below re-entry ...", "beyond the
+        model's range ...", ...); empty if all are valid.
     """
 
     lifetime_s: float | np.ndarray
     orbit: Orbit
     method: str
     valid: bool | np.ndarray
+    flags: tuple[str, ...] = ()
 
     @property
     def lifetime_days(self) -> float | np.ndarray:
@@ -153,19 +192,29 @@ class Lifetime:
         return self.lifetime_s / SECONDS_PER_DAY
 
     def to_dict(self) -> dict:
-        """JSON-ready {lifetime_days, a_km, e, h_p_km, h_a_km, method, valid}."""
+        """JSON-ready {lifetime_days, a_km, e, h_p_km, h_a_km, method, valid, flags}."""
         out = {"lifetime_days": jsonable(self.lifetime_days)}
         out.update(self.orbit.to_dict())
-        out.update(method=self.method, valid=jsonable(self.valid))
+        out.update(method=self.method, valid=jsonable(self.valid), flags=list(self.flags))
         return out
 
 
-def _checked_elements(orbit: Orbit) -> tuple[np.ndarray, np.ndarray]:
-    a, e = np.broadcast_arrays(
-        np.asarray(orbit.a_km, dtype=float), np.asarray(orbit.e, dtype=float)
-    )
-    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(e))):
-        raise OrbitError("orbital elements must be finite numbers")
+def _checked_elements(orbit: Orbit, max_size: int = MAX_CUTS) -> tuple[np.ndarray, np.ndarray]:
+    check_instance("orbit", orbit, Orbit)
+    try:
+        a, e = np.broadcast_arrays(
+            check_vector("a_km", orbit.a_km, max_size=max_size),
+            check_vector("e", orbit.e, max_size=max_size),
+        )
+    except (ParameterError, ValueError) as exc:
+        raise OrbitError(
+            f"orbital elements must be finite numbers of matching shapes: {exc}"
+        ) from None
+    if np.any(a > MAX_SEMIMAJOR_AXIS_KM):
+        raise OrbitError(
+            f"semimajor axis a = {np.max(a):.6g} km is out of range for a lifetime: allowed "
+            f"<= {MAX_SEMIMAJOR_AXIS_KM:g} km"
+        )
     if np.any((e < 0) | (e >= 1)):
         raise OrbitError(
             f"eccentricity e = {e[(e < 0) | (e >= 1)].flat[0]!r} is out of range: "
@@ -179,23 +228,34 @@ def _checked_elements(orbit: Orbit) -> tuple[np.ndarray, np.ndarray]:
     return a, e
 
 
+def _checked_inputs(
+    system: TetherSystem, atmosphere: Atmosphere | None, reentry_height_km: float
+) -> tuple[Atmosphere, float]:
+    """The atmosphere (default: exponential at the system's T_e) and the checked re-entry height."""
+    check_instance("system", system, TetherSystem)
+    if atmosphere is None:
+        atmosphere = ExponentialAtmosphere(system.exospheric_temperature_K)
+    check_instance("atmosphere", atmosphere, Atmosphere)
+    reentry = check_number("reentry_height_km", reentry_height_km, *REENTRY_HEIGHT_RANGE_KM)
+    return atmosphere, reentry
+
+
 def _validity(
     h_p: np.ndarray,
     e: np.ndarray,
     atmosphere: Atmosphere,
     reentry_height_km: float,
     max_e: float,
-    warn: bool = True,
-) -> tuple[np.ndarray, np.ndarray]:
-    """(alive, valid) masks; if ``warn``, warn once, naming what is out of range."""
+) -> tuple[np.ndarray, np.ndarray, list[str]]:
+    """(alive, valid) masks and the problems that make some lifetime invalid, in words."""
     alive = h_p > reentry_height_km
     in_range = heights_in_range(atmosphere, h_p)
     low_e = e < max_e
     problems = []
     if not np.all(alive):
         problems.append(
-            f"perigee {height_span(h_p[~alive])} at or below the re-entry height "
-            f"{reentry_height_km:.6g} km (lifetime 0)"
+            f"perigee below re-entry: perigee {height_span(h_p[~alive])} at or below the "
+            f"re-entry height {reentry_height_km:.6g} km (lifetime 0)"
         )
     if not np.all(in_range | ~alive):
         problems.append(
@@ -204,13 +264,35 @@ def _validity(
         )
     if not np.all(low_e):
         problems.append(f"e = {np.max(e):.6g} beyond King-Hele's range e < {max_e:g}")
+    return alive, alive & in_range & low_e, problems
+
+
+def _capped(
+    lifetime_s: np.ndarray, valid: np.ndarray, problems: list[str], a: np.ndarray, e: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, list[str]]:
+    """Lifetimes capped at MAX_LIFETIME_S (flagged beyond the model's range); NaN refused."""
+    nan = np.isnan(lifetime_s)
+    if np.any(nan):
+        raise IntegrationError(
+            f"lifetime_days is not finite for the orbit a = {np.asarray(a)[nan].flat[0]:.6g} km, "
+            f"e = {np.asarray(e)[nan].flat[0]:.6g}"
+        )
+    beyond = lifetime_s >= MAX_LIFETIME_S
+    if np.any(beyond):
+        problems = problems + [
+            f"beyond the model's range: lifetime over {MAX_LIFETIME_YEARS:g} years, "
+            f"reported as that bound"
+        ]
+    return np.minimum(lifetime_s, MAX_LIFETIME_S), valid & ~beyond, problems
+
+
+def _warn(problems: list[str], warn: bool) -> None:
     if problems and warn:
         warnings.warn(
             "lifetime outside its validity range: " + "; ".join(problems),
             ValidityWarning,
             stacklevel=3,
         )
-    return alive, alive & in_range & low_e
 
 
 def king_hele(
@@ -242,28 +324,35 @@ def king_hele(
     -------
     Lifetime
         Flagged invalid (and a :class:`ValidityWarning` issued) where e ≥ 0.02, the perigee is
-        outside the atmosphere's range or below the re-entry height. Where Eq. 3 turns negative
-        (far beyond e = 0.02) the lifetime is set to 0; use :func:`decay` there.
+        outside the atmosphere's range or below the re-entry height, or the lifetime exceeds
+        :data:`MAX_LIFETIME_YEARS` (returned as that bound). Where Eq. 3 turns negative (far beyond
+        e = 0.02) the lifetime is set to 0; use :func:`decay` there.
 
     Raises
     ------
     OrbitError
-        If e is not in [0, 1) or the perigee is below the surface.
+        If a or e is not a finite number or 1-D array, e is not in [0, 1) or the perigee is below
+        the surface.
     ParameterError
-        For a non-positive ballistic coefficient.
+        For a re-entry height outside [0, 1000] km or an argument of the wrong type.
     """
-    atmosphere = atmosphere or ExponentialAtmosphere(system.exospheric_temperature_K)
+    atmosphere, reentry_height_km = _checked_inputs(system, atmosphere, reentry_height_km)
     a, e = _checked_elements(orbit)
     h_p = a * (1.0 - e) - R_E_KM
     drag = drag_parameter_km2_kg(a, system.ballistic_kg_m2, system.inclination_deg)
-    alive, valid = _validity(h_p, e, atmosphere, reentry_height_km, KING_HELE_MAX_E, warn)
-    t = king_hele_s(a, e, atmosphere.density_kg_km3(h_p), atmosphere.scale_height_km(h_p), drag)
+    alive, valid, problems = _validity(h_p, e, atmosphere, reentry_height_km, KING_HELE_MAX_E)
+    density = atmosphere.density_kg_km3(h_p)
+    with np.errstate(divide="ignore", over="ignore"):  # a density near underflow: t = inf, capped
+        t = king_hele_s(a, e, density, atmosphere.scale_height_km(h_p), drag)
     t = np.where(alive, np.maximum(t, 0.0), 0.0)
+    t, valid, problems = _capped(t, valid, problems, a, e)
+    _warn(problems, warn)
     return Lifetime(
         scalar_or_array(t),
         Orbit(scalar_or_array(a), scalar_or_array(e)),
         "king-hele",
         scalar_or_array(valid),
+        tuple(problems),
     )
 
 
@@ -347,52 +436,88 @@ def decay(
     reentry_height_km : float
         Perigee height that ends the integration, km.
     rtol : float
-        Relative tolerance of the integration.
+        Relative tolerance of the integration, in [1e-13, 1e-3].
 
     Returns
     -------
     Decay
         Lifetime flagged invalid if the initial perigee is outside the atmosphere's range or at or
-        below the re-entry height (lifetime 0).
+        below the re-entry height (lifetime 0), or if the decay outlasts
+        :data:`MAX_LIFETIME_YEARS`: the integration then stops there and reports that bound.
+
+    Raises
+    ------
+    IntegrationError
+        If the integration fails or needs more than :data:`MAX_DECAY_EVALUATIONS` evaluations.
     """
-    atmosphere = atmosphere or ExponentialAtmosphere(system.exospheric_temperature_K)
-    a, e = (float(x) for x in _checked_elements(orbit))
-    alive, valid = _validity(
+    atmosphere, reentry_height_km = _checked_inputs(system, atmosphere, reentry_height_km)
+    rtol = check_number("rtol", rtol, 1e-13, 1e-3)
+    a, e = (float(x) for x in _checked_elements(orbit, max_size=1))
+    alive, valid, problems = _validity(
         np.asarray(a * (1.0 - e) - R_E_KM), np.asarray(e), atmosphere, reentry_height_km, math.inf
     )
     r_reentry = R_E_KM + reentry_height_km
     if not alive:
+        _warn(problems, True)
         return Decay(
-            Lifetime(0.0, Orbit(a, e), "numerical", False),
+            Lifetime(0.0, Orbit(a, e), "numerical", False, tuple(problems)),
             np.zeros(1),
             np.array([a]),
             np.array([e]),
         )
+    evaluations = 0
 
     def rhs(a_km: float, y: np.ndarray) -> list[float]:
+        nonlocal evaluations
+        evaluations += 1
+        if evaluations > MAX_DECAY_EVALUATIONS:
+            raise IntegrationError(
+                f"the decay of a = {a:.6g} km, e = {e:.6g} needs more than "
+                f"{MAX_DECAY_EVALUATIONS} evaluations (reached a = {a_km:.6g} km): refused"
+            )
         ecc = max(y[1], 0.0)
         drag = float(drag_parameter_km2_kg(a_km, system.ballistic_kg_m2, system.inclination_deg))
         a_dot, e_dot = orbit_mean_rates(a_km, ecc, atmosphere, drag)
+        if not -a_dot > MIN_DECAY_RATE_KM_S:
+            raise _Undecaying
         return [1.0 / a_dot, e_dot / a_dot]
 
     def reentry(a_km: float, y: np.ndarray) -> float:
         return a_km * (1.0 - y[1]) - r_reentry
 
+    def too_long(a_km: float, y: np.ndarray) -> float:
+        return y[0] - MAX_LIFETIME_S
+
     reentry.terminal, reentry.direction = True, -1  # type: ignore[attr-defined]
-    sol = solve_ivp(
-        rhs,
-        (a, r_reentry),
-        [0.0, e],
-        method="DOP853",
-        rtol=rtol,
-        atol=[1e-6, 1e-14],
-        events=reentry,
+    too_long.terminal, too_long.direction = True, 1  # type: ignore[attr-defined]
+    try:
+        sol = solve_ivp(
+            rhs,
+            (a, r_reentry),
+            [0.0, e],
+            method="DOP853",
+            rtol=rtol,
+            atol=[1e-6, 1e-14],
+            events=(reentry, too_long),
+        )
+    except _Undecaying:
+        t_s, a_km, ecc = np.array([0.0, MAX_LIFETIME_S]), np.array([a, a]), np.array([e, e])
+    else:
+        if sol.status < 0:
+            raise IntegrationError(f"decay integration failed: {sol.message}")
+        t_s, a_km, ecc = sol.y[0], sol.t, np.maximum(sol.y[1], 0.0)
+        if sol.t_events[1].size:  # past the bound: where exactly does not matter
+            t_s[-1] = MAX_LIFETIME_S
+    t_end, valid, problems = _capped(
+        t_s[-1:], np.asarray([valid]), problems, np.array([a]), np.array([e])
     )
-    if sol.status < 0:
-        raise IntegrationError(f"decay integration failed: {sol.message}")
-    t, ecc = sol.y[0], np.maximum(sol.y[1], 0.0)
-    life = Lifetime(float(t[-1]), Orbit(a, e), "numerical", bool(valid))
-    return Decay(life, t, sol.t, ecc)
+    _warn(problems, True)
+    life = Lifetime(float(t_end[0]), Orbit(a, e), "numerical", bool(valid[0]), tuple(problems))
+    return Decay(life, t_s, a_km, ecc)
+
+
+class _Undecaying(Exception):
+    """Raised inside :func:`decay` where |da/dt| underflows: the orbit outlives any bound."""
 
 
 def lifetime(
@@ -407,17 +532,25 @@ def lifetime(
     ``"king-hele"`` is Eq. 3 (the paper's method), ``"numerical"`` the decay integration (per orbit
     in a batch), ``"auto"`` King-Hele if every e < 0.02 and the integration otherwise.
 
+    The numerical method integrates at most :data:`MAX_NUMERICAL_ORBITS` orbits per call.
+
     Returns
     -------
     Lifetime
     """
-    if method not in ("king-hele", "numerical", "auto"):
-        raise ParameterError(f"method = {method!r} is not one of 'king-hele', 'numerical', 'auto'")
+    check_choice("method", method, ("king-hele", "numerical", "auto"))
     if method == "auto":
-        method = "king-hele" if np.all(np.asarray(orbit.e) < KING_HELE_MAX_E) else "numerical"
+        method = (
+            "king-hele" if np.all(_checked_elements(orbit)[1] < KING_HELE_MAX_E) else "numerical"
+        )
     if method == "king-hele":
         return king_hele(orbit, system, atmosphere, reentry_height_km)
     a, e = _checked_elements(orbit)
+    if a.size > MAX_NUMERICAL_ORBITS:
+        raise ParameterError(
+            f"orbit has {a.size} orbits: the numerical decay integrates at most "
+            f"{MAX_NUMERICAL_ORBITS} at once (use method='king-hele' for large batches)"
+        )
     runs = [
         decay(Orbit(float(ai), float(ei)), system, atmosphere, reentry_height_km).lifetime
         for ai, ei in zip(a.ravel(), e.ravel())
@@ -429,6 +562,7 @@ def lifetime(
         Orbit(a, e),
         "numerical",
         np.reshape([r.valid for r in runs], a.shape),
+        tuple(dict.fromkeys(flag for r in runs for flag in r.flags)),
     )
 
 
@@ -465,8 +599,18 @@ class InjectionLifetimes:
             bool(np.all(x.valid)) for x in (self.two_cut, self.one_cut, self.g_orbit, self.ideal)
         )
 
+    @property
+    def flags(self) -> tuple[str, ...]:
+        """The four lifetimes' flags, each prefixed with its orbit ("two_cut: ...")."""
+        return tuple(
+            f"{name}: {flag}"
+            for name in ("two_cut", "one_cut", "g_orbit", "ideal")
+            for flag in getattr(self, name).flags
+        )
+
     def to_dict(self) -> dict:
-        """JSON-ready {two_cut_days, one_cut_days, g_orbit_days, ideal_days, method, valid}."""
+        """JSON-ready {two_cut_days, one_cut_days, g_orbit_days, ideal_days, method, valid,
+        flags}."""
         return {
             "two_cut_days": float(self.two_cut.lifetime_days),
             "one_cut_days": float(self.one_cut.lifetime_days),
@@ -474,6 +618,7 @@ class InjectionLifetimes:
             "ideal_days": float(self.ideal.lifetime_days),
             "method": self.method,
             "valid": self.valid,
+            "flags": list(self.flags),
         }
 
 
@@ -496,6 +641,11 @@ def injection_lifetimes(
     method : {"auto", "king-hele", "numerical"}
         ``"auto"``: King-Hele if all four orbits have e < 0.02, else the numerical decay for all.
     """
+    check_instance("second", second, SecondCut)
+    check_instance("one_cut_orbit", one_cut_orbit, Orbit)
+    check_choice("method", method, ("king-hele", "numerical", "auto"))
+    if np.ndim(second.nu_c_rad) != 0 or np.ndim(one_cut_orbit.a_km) != 0:
+        raise ParameterError("injection_lifetimes takes one second cut and one orbit, not arrays")
     system = second.first.system
     orbits = (second.orbit, one_cut_orbit, second.first.orbit, ideal_cut(system).second.orbit)
     if method == "auto":

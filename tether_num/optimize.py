@@ -25,6 +25,7 @@ libration.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Iterable, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass, field
@@ -36,10 +37,11 @@ from scipy.optimize import brentq, minimize
 
 from ._results import jsonable
 from .atmosphere import Atmosphere, ExponentialAtmosphere
-from .errors import IntegrationError, ParameterError
+from .errors import IntegrationError, ParameterError, ValidityWarning
 from .injection import (
     LIBRATION_ATOL,
     LIBRATION_RTOL,
+    MAX_CUTS,
     Libration,
     SecondCut,
     first_cut,
@@ -53,7 +55,7 @@ from .lifetime import Lifetime, king_hele
 from .sweep import parallel_map
 from .system import SEDSAT, TetherSystem
 from .tension import SlackCheck, slack_check, tension_limit
-from .validation import check_integer
+from .validation import check_instance, check_integer, check_number, check_vector
 
 THETA_M_BOX_DEG = (30.0, 89.9)
 """Search box of θ_M, degrees (the tension penalty keeps it well below the top)."""
@@ -94,6 +96,11 @@ with the default libration tolerances (the two agree to ~1e-9 in lifetime)."""
 
 REFERENCE_LIFETIME_S = 86400.0
 """Lifetime unit in the objective −ln(t_L / 1 day)."""
+
+MAX_ORBITS = 10
+"""Largest span of the search, in orbits of G. The cost grows with the square of the span (one
+restart per orbit, each integrating librations up to its window): measured on one core 0.44 s for
+1 orbit, 1.7 s for 2, 5.9 s for 4, so 10 orbits take about half a minute."""
 
 
 @dataclass(frozen=True)
@@ -148,9 +155,11 @@ def librations(
     """
     firsts = [first_cut(system, theta_m, delta) for theta_m, delta in angles_deg]
     size = len(firsts)
+    if size == 0:
+        raise ParameterError("angles_deg is empty: give at least one (theta_m, delta) pair")
     e = np.array([f.e for f in firsts])
     nu0 = np.array([f.nu_i_rad for f in firsts])
-    nu_end = math.radians(nu_end_deg)
+    nu_end = math.radians(check_number("nu_end_deg", nu_end_deg))
     if not nu_end > nu0.max():
         raise ParameterError(
             f"nu_end_deg = {nu_end_deg!r} must exceed every first-cut anomaly "
@@ -210,10 +219,11 @@ def scan_from(
     lib: Libration, nu_c_deg: np.ndarray, atmosphere: Atmosphere | None = None, warn: bool = True
 ) -> CutScan:
     """:class:`CutScan` of second cuts at ``nu_c_deg`` from an integrated libration."""
-    nu_c = np.asarray(nu_c_deg, dtype=float)
-    second = second_cut(lib.first, nu_c, lib)
+    nu_c = check_vector("nu_c_deg", nu_c_deg, max_size=MAX_CUTS)
+    second = second_cut(lib.first, nu_c, lib, warn=False)
     life = king_hele(second.orbit, lib.first.system, atmosphere, warn=warn)
-    return CutScan(nu_c, second, life, slack_check(lib, np.radians(nu_c)))
+    assert second.tension is not None  # second_cut always checks the tension
+    return CutScan(nu_c, second, life, second.tension)
 
 
 def nu_c_scan(
@@ -235,7 +245,7 @@ def nu_c_scan(
     atmosphere : Atmosphere, optional
         Default: the exponential model at the system's T_e.
     """
-    nu_c = np.asarray(nu_c_deg, dtype=float)
+    nu_c = check_vector("nu_c_deg", nu_c_deg, max_size=MAX_CUTS)
     lib = libration(first_cut(system, theta_m_deg, delta_deg), float(np.max(nu_c)))
     return scan_from(lib, nu_c, atmosphere)
 
@@ -367,12 +377,12 @@ class _Problem:
         self, lib: Libration, nu_c_deg: Sequence[float], tension: bool
     ) -> tuple[np.ndarray, float]:
         """(objective at each ν_c, min G at the first ν_c); the penalty only if ``tension``."""
-        second = second_cut(lib.first, np.array(nu_c_deg), lib)
+        second = second_cut(lib.first, np.array(nu_c_deg), lib, warn=False)
         life = king_hele(second.orbit, self.system, self.atmosphere, warn=False).lifetime_s
         f = -np.log(np.maximum(life, 1.0) / REFERENCE_LIFETIME_S)
         if not tension:
             return f, math.inf
-        slack = np.asarray(slack_check(lib, np.radians(nu_c_deg)).tension_factor_min)
+        slack = np.asarray(second.tension_factor_min)
         return f + TENSION_PENALTY * np.minimum(slack, 0.0) ** 2, float(slack[0])
 
     def __call__(self, y: np.ndarray) -> tuple[float, np.ndarray]:
@@ -426,7 +436,8 @@ def optimize(
     ----------
     system : TetherSystem
     orbits : int
-        Searched span of G's orbits after the first cut: ν_c ≤ 360° · orbits (paper: 2).
+        Searched span of G's orbits after the first cut: ν_c ≤ 360° · orbits (paper: 2), at most
+        :data:`MAX_ORBITS`.
     start_deg : (float, float)
         Start (or, if ``reduced``, fixed) θ_M and δ, degrees; the tether must stay taut there.
     reduced : bool
@@ -437,24 +448,41 @@ def optimize(
     Returns
     -------
     Optimum
-        The best restart's optimum, recomputed with a separate libration at full accuracy.
+        The best restart's optimum, recomputed with a separate libration at full accuracy. A
+        :class:`ValidityWarning` says why if it is not :attr:`~Optimum.valid`.
 
     Raises
     ------
     ParameterError
         For a bad span, start angles out of range, or a start θ_M above the tension limit.
     """
-    check_integer("orbits", orbits, 1)
-    theta_m0, delta0 = (float(x) for x in start_deg)
-    for name, value, (low, high) in (
-        ("theta_m", theta_m0, THETA_M_BOX_DEG),
-        ("delta", delta0, DELTA_BOX_DEG),
-    ):
-        if not low <= value <= high:
-            raise ParameterError(
-                f"start {name} = {value!r} deg is out of range: allowed [{low:g}, {high:g}] deg"
-            )
-    atmosphere = atmosphere or ExponentialAtmosphere(system.exospheric_temperature_K)
+    best = _optimize(system, orbits, start_deg, reduced, atmosphere)
+    _warn_if_invalid(best)
+    return best
+
+
+def _optimize(
+    system: TetherSystem,
+    orbits: int,
+    start_deg: tuple[float, float],
+    reduced: bool,
+    atmosphere: Atmosphere | None,
+) -> Optimum:
+    """:func:`optimize` without the warning (workers return their optima to warn in the caller)."""
+    check_instance("system", system, TetherSystem)
+    orbits = check_integer("orbits", orbits, 1, MAX_ORBITS, what="optimisation span (orbits of G)")
+    check_instance("reduced", reduced, bool)
+    try:
+        theta_m0, delta0 = start_deg
+    except (TypeError, ValueError):
+        raise ParameterError(
+            f"start_deg = {start_deg!r} must be a pair (theta_m, delta) in degrees"
+        ) from None
+    theta_m0 = check_number("start theta_m", theta_m0, *THETA_M_BOX_DEG)
+    delta0 = check_number("start delta", delta0, *DELTA_BOX_DEG)
+    if atmosphere is None:
+        atmosphere = ExponentialAtmosphere(system.exospheric_temperature_K)
+    check_instance("atmosphere", atmosphere, Atmosphere)
     nu_end_deg = 360.0 * orbits
     start = libration(first_cut(system, theta_m0, delta0), nu_end_deg)
     _check_start(start, nu_end_deg)
@@ -475,6 +503,25 @@ def optimize(
         theta_m = _restore_tension(system, theta_m, delta, nu_c)
         candidates.append(_optimum(system, atmosphere, theta_m, delta, nu_c, reduced, converged))
     return max(candidates, key=lambda o: (o.tension_factor_min > 0, o.lifetime_days))
+
+
+def _warn_if_invalid(optimum: Optimum) -> None:
+    """Issue a :class:`ValidityWarning` naming why ``optimum`` is not valid (nothing if it is)."""
+    reasons = []
+    if not optimum.converged:
+        reasons.append("conjugate gradients did not converge")
+    if not optimum.tension_factor_min > 0:
+        reasons.append(
+            f"the tether goes slack between the cuts (min G = {optimum.tension_factor_min:.6g})"
+        )
+    reasons.extend(optimum.lifetime.flags)
+    if reasons:
+        warnings.warn(
+            f"the optimum for m = {optimum.system.end_mass_kg:g} kg is not valid: "
+            + "; ".join(reasons),
+            ValidityWarning,
+            stacklevel=3,
+        )
 
 
 def _restore_tension(system: TetherSystem, theta_m: float, delta: float, nu_c: float) -> float:
@@ -534,7 +581,7 @@ def _optimum_for_mass(
     reduced: bool,
     start_deg: tuple[float, float],
 ) -> Optimum:
-    return optimize(system.replace(end_mass_kg=end_mass_kg), orbits, start_deg, reduced)
+    return _optimize(system.replace(end_mass_kg=end_mass_kg), orbits, start_deg, reduced, None)
 
 
 def optimize_masses(
@@ -564,9 +611,14 @@ def optimize_masses(
     Returns
     -------
     list of Optimum
-        In the order of ``masses_kg``.
+        In the order of ``masses_kg``; a :class:`ValidityWarning` for each one not valid.
     """
+    masses = check_vector("masses_kg", list(masses_kg))
+    check_integer("orbits", orbits, 1, MAX_ORBITS, what="optimisation span (orbits of G)")
     work = partial(
         _optimum_for_mass, system=system, orbits=orbits, reduced=reduced, start_deg=start_deg
     )
-    return parallel_map(work, masses_kg, executor, progress, desc="optimize")
+    optima = parallel_map(work, np.atleast_1d(masses).tolist(), executor, progress, desc="optimize")
+    for optimum in optima:
+        _warn_if_invalid(optimum)
+    return optima

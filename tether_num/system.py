@@ -21,6 +21,32 @@ from .validation import check_number
 MAX_LENGTH_FRACTION = 0.1
 """Largest tether length as a fraction of R_O: the rigid gravity-gradient model assumes L ≪ R_O."""
 
+MIN_LENGTH_KM = 1e-3
+"""Shortest tether, km (1 m): shorter ones give no injection worth computing, and OG, GS lose
+precision long before they underflow."""
+
+MAX_ORBIT_RADIUS_KM = 1e6
+"""Largest deployment orbit radius R_O, km: the Earth's sphere of influence ends near 1e6 km (Hill
+sphere ≈ 1.5e6 km), beyond it a Keplerian orbit about the Earth is no model at all."""
+
+SAT_MASS_RANGE_KG = (1e-6, 1e9)
+"""Range of the satellite mass M, kg (1 mg to a million tonnes)."""
+
+MAX_MASS_KG = 1e9
+"""Largest end mass m and tether mass ρL, kg."""
+
+MIN_TETHER_MASS_RATIO = 1e-9
+"""Smallest non-zero tether mass as a fraction of M: M/ρL ≤ 1e9 keeps the tension scale ρ n² L² and
+σ_eq² = σ_S² + 2 (M/ρL) σ_S far from overflow (ρL = 0 itself is allowed)."""
+
+BALLISTIC_RANGE_KG_M2 = (1e-2, 1e5)
+"""Range of the ballistic coefficient M/(A_s C_D), kg/m²: from a balloon satellite (Echo 1: ≈ 0.04)
+to a solid tungsten sphere of 1 m (≈ 9e4)."""
+
+MAX_EXOSPHERIC_TEMPERATURE_K = 1e4
+"""Largest exospheric temperature T_e accepted by the system, K (the thermosphere stays below
+≈ 2500 K; each atmosphere model checks its own, narrower range)."""
+
 ABSCISSA_TOLERANCE = 1e-12
 """Rounding slack, in units of L, allowed when checking that σ lies on the tether."""
 
@@ -32,21 +58,29 @@ class TetherSystem:
     Parameters
     ----------
     sat_mass_kg : float
-        Satellite mass M at the tether end S, kg (> 0).
+        Satellite mass M at the tether end S, kg, in [1e-6, 1e9].
     end_mass_kg : float
-        Mass m left at the other tether end B, kg (≥ 0).
+        Mass m left at the other tether end B, kg, in [0, 1e9].
     tether_mass_kg : float
-        Tether mass ρL, kg (≥ 0).
+        Tether mass ρL, kg: 0 (massless) or in [1e-9 M, 1e9].
     length_km : float
-        Deployed tether length L, km (0 < L ≤ 0.1 R_O).
+        Deployed tether length L, km, in [1e-3, 0.1 R_O].
     orbit_radius_km : float
-        Radius R_O of the circular orbit of the deploying craft O, km (> R_E).
+        Radius R_O of the circular orbit of the deploying craft O, km, in (R_E, 1e6].
     inclination_deg : float
         Orbit inclination i, degrees, in [0, 180].
     ballistic_kg_m2 : float
-        Satellite ballistic coefficient M/(A_s C_D), kg/m² (> 0).
+        Satellite ballistic coefficient M/(A_s C_D), kg/m², in [1e-2, 1e5].
     exospheric_temperature_K : float
-        Exospheric temperature T_e of the atmosphere model, K (> 0).
+        Exospheric temperature T_e of the atmosphere model, K, in (0, 1e4] (the default
+        :class:`~tether_num.atmosphere.ExponentialAtmosphere` accepts a narrower range).
+
+    Raises
+    ------
+    ParameterError
+        For a value that is not a finite number (booleans and strings included) or outside its
+        range. The ranges are physical and keep every derived quantity (periods, σ, ε, β, the
+        tension scale) far from overflow and underflow.
     """
 
     sat_mass_kg: float = 32.0
@@ -62,31 +96,55 @@ class TetherSystem:
         for name in self.__dataclass_fields__:
             value = getattr(self, name)
             object.__setattr__(self, name, check_number(name, value))
-        _require(self.sat_mass_kg > 0, "sat_mass_kg", self.sat_mass_kg, "> 0")
-        _require(self.end_mass_kg >= 0, "end_mass_kg", self.end_mass_kg, ">= 0")
-        _require(self.tether_mass_kg >= 0, "tether_mass_kg", self.tether_mass_kg, ">= 0")
+        low, high = SAT_MASS_RANGE_KG
         _require(
-            self.orbit_radius_km > R_E_KM,
+            low <= self.sat_mass_kg <= high,
+            "sat_mass_kg",
+            self.sat_mass_kg,
+            f"in [{low:g}, {high:g}] kg",
+        )
+        _require(
+            0 <= self.end_mass_kg <= MAX_MASS_KG,
+            "end_mass_kg",
+            self.end_mass_kg,
+            f"in [0, {MAX_MASS_KG:g}] kg",
+        )
+        lightest = MIN_TETHER_MASS_RATIO * self.sat_mass_kg
+        _require(
+            self.tether_mass_kg == 0 or lightest <= self.tether_mass_kg <= MAX_MASS_KG,
+            "tether_mass_kg",
+            self.tether_mass_kg,
+            f"0 or in [{lightest:.6g}, {MAX_MASS_KG:g}] kg (at least {MIN_TETHER_MASS_RATIO:g} M)",
+        )
+        _require(
+            R_E_KM < self.orbit_radius_km <= MAX_ORBIT_RADIUS_KM,
             "orbit_radius_km",
             self.orbit_radius_km,
-            f"> R_E = {R_E_KM} km",
+            f"in (R_E = {R_E_KM}, {MAX_ORBIT_RADIUS_KM:g}] km",
         )
         limit = MAX_LENGTH_FRACTION * self.orbit_radius_km
         _require(
-            0 < self.length_km <= limit,
+            MIN_LENGTH_KM <= self.length_km <= limit,
             "length_km",
             self.length_km,
-            f"in (0, {limit:.6g}] km (at most {MAX_LENGTH_FRACTION} R_O: the model assumes L << R_O)",
+            f"in [{MIN_LENGTH_KM:g}, {limit:.6g}] km (at most {MAX_LENGTH_FRACTION} R_O: "
+            "the model assumes L << R_O)",
         )
         _require(
             0 <= self.inclination_deg <= 180, "inclination_deg", self.inclination_deg, "in [0, 180]"
         )
-        _require(self.ballistic_kg_m2 > 0, "ballistic_kg_m2", self.ballistic_kg_m2, "> 0")
+        low, high = BALLISTIC_RANGE_KG_M2
         _require(
-            self.exospheric_temperature_K > 0,
+            low <= self.ballistic_kg_m2 <= high,
+            "ballistic_kg_m2",
+            self.ballistic_kg_m2,
+            f"in [{low:g}, {high:g}] kg/m^2",
+        )
+        _require(
+            0 < self.exospheric_temperature_K <= MAX_EXOSPHERIC_TEMPERATURE_K,
             "exospheric_temperature_K",
             self.exospheric_temperature_K,
-            "> 0",
+            f"in (0, {MAX_EXOSPHERIC_TEMPERATURE_K:g}] K",
         )
 
     def replace(self, **changes: float) -> TetherSystem:
@@ -182,7 +240,10 @@ class TetherSystem:
         ParameterError
             If some σ is not finite or lies outside [σ_B, σ_S] (beyond a 1e-12 rounding slack).
         """
-        values = np.asarray(sigma, dtype=float)
+        values = np.asarray(sigma)
+        if values.dtype.kind not in "iuf":
+            raise ParameterError(f"sigma must be numbers, got {type(sigma).__name__}")
+        values = values.astype(float)
         low, high = self.sigma_b, self.sigma_s
         outside = (
             ~np.isfinite(values)

@@ -24,6 +24,7 @@ from ._results import jsonable, scalar_or_array
 from .errors import IntegrationError, ParameterError
 from .injection import DEFAULT_SPAN_DEG, Libration, first_cut, integrate_libration, libration
 from .system import TetherSystem
+from .validation import check_instance, check_number, check_vector
 
 
 def tension_distribution(system: TetherSystem, sigma: ArrayLike) -> NDArray[np.float64] | float:
@@ -46,6 +47,7 @@ def tension_distribution(system: TetherSystem, sigma: ArrayLike) -> NDArray[np.f
     ParameterError
         If ρL = 0 or some σ lies off the tether.
     """
+    check_instance("system", system, TetherSystem)
     s = system.tether_abscissa(sigma)
     tension = 0.5 * (system.sigma_eq2 - s**2)
     return scalar_or_array(tension)
@@ -68,6 +70,11 @@ THETA_M_SCAN_STEP_DEG = 1.0
 
 THETA_M_MAX_DEG = 89.9
 """Top of the θ_M range searched for the tension limit, degrees."""
+
+MAX_TENSION_LIMIT_ORBITS = 20
+"""Longest span searched for the tension limit, in orbits of G (ν_end ≤ 7200°): the search
+integrates some 70 librations over the span, ≈ 0.8 s per orbit of span on one core (measured:
+1.1 s for 2 orbits, 6.4 s for 8), so the bound keeps a search under about 20 s."""
 
 
 def tension_factor(
@@ -191,8 +198,14 @@ def slack_check(lib: Libration, nu_c_rad: ArrayLike) -> SlackCheck:
     Returns
     -------
     SlackCheck
+
+    Raises
+    ------
+    ParameterError
+        For a ν_c that is not a finite number or 1-D array, or lies outside the integrated span.
     """
-    nu_c = np.asarray(nu_c_rad, dtype=float)
+    check_instance("lib", lib, Libration)
+    nu_c = check_vector("nu_c_rad", nu_c_rad)
     g_c = libration_tension_factor(lib, nu_c)
     nu_min, g_min = _tension_factor_minima(
         lib.solution, lib.first.e, lib.first.nu_i_rad, lib.nu_end_rad
@@ -266,7 +279,19 @@ def circular_tension_limit(nu_span_rad: float = 2.0 * math.pi) -> TensionLimit:
     Eq. 2 with e = 0 (the same libration as the pendulum of Eq. 1) is integrated from θ = 0,
     θ' = √3 sin θ_M over ``nu_span_rad`` (one orbit holds a full libration period for θ_M < 80°),
     and θ_M is solved for min G = 0. Compare :data:`CIRCULAR_TENSION_LIMIT_DEG`.
+
+    Parameters
+    ----------
+    nu_span_rad : float
+        Span of true anomaly checked, rad, in (0, 2π · :data:`MAX_TENSION_LIMIT_ORBITS`].
     """
+    nu_span_rad = check_number(
+        "nu_span_rad",
+        nu_span_rad,
+        0.0,
+        2.0 * math.pi * MAX_TENSION_LIMIT_ORBITS,
+        closed=(False, True),
+    )
 
     def swing(theta_m: float) -> OdeSolution:
         return integrate_libration(
@@ -296,7 +321,8 @@ def tension_limit(
     delta_deg : float
         Libration angle at the first cut, degrees.
     nu_end_deg : float
-        Latest second cut considered, true anomaly of G in degrees (default 720°: two orbits).
+        Latest second cut considered, true anomaly of G in degrees (default 720°: two orbits), at
+        most 360° · :data:`MAX_TENSION_LIMIT_ORBITS`.
 
     Returns
     -------
@@ -307,24 +333,30 @@ def tension_limit(
     IntegrationError
         If the tether is taut up to θ_M = 89.9° or slack already at θ_M = |δ|.
     ParameterError
-        For |δ| ≥ 89.9° or ν_end before the first cut.
+        For |δ| ≥ 89.9°, ν_end before the first cut or beyond the longest span.
     """
-    if not (math.isfinite(delta_deg) and abs(delta_deg) < THETA_M_MAX_DEG):
+    check_instance("system", system, TetherSystem)
+    delta_deg = check_number(
+        "delta_deg", delta_deg, -THETA_M_MAX_DEG, THETA_M_MAX_DEG, closed=False
+    )
+    longest = 360.0 * MAX_TENSION_LIMIT_ORBITS
+    nu_end_deg = check_number("nu_end_deg", nu_end_deg)
+    if nu_end_deg > longest:
         raise ParameterError(
-            f"delta_deg = {delta_deg!r} is out of range: allowed |delta| < {THETA_M_MAX_DEG:g}"
+            f"nu_end_deg = {nu_end_deg!r} is out of range for the tension limit: allowed <= "
+            f"{longest:g} deg ({MAX_TENSION_LIMIT_ORBITS} orbits of G; each orbit of span costs "
+            "about 0.8 s of librations)"
         )
 
     def check(theta_m: float) -> SlackCheck:
         lib = libration(first_cut(system, theta_m, delta_deg), nu_end_deg)
         return slack_check(lib, lib.nu_end_rad)
 
-    theta_m = _first_zero(
-        lambda t: check(t).tension_factor_min, abs(float(delta_deg)), THETA_M_MAX_DEG
-    )
+    theta_m = _first_zero(lambda t: check(t).tension_factor_min, abs(delta_deg), THETA_M_MAX_DEG)
     return TensionLimit(
         theta_m,
-        float(delta_deg),
-        float(nu_end_deg),
+        delta_deg,
+        nu_end_deg,
         math.degrees(check(theta_m).nu_min_rad),
         system.end_mass_kg,
     )

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from .errors import ParameterError
 
@@ -116,6 +117,79 @@ def check_number(
     return number
 
 
+def check_vector(
+    name: str,
+    value: Any,
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    closed: bool | tuple[bool, bool] = True,
+    max_size: int | None = None,
+) -> NDArray[np.float64]:
+    """``value`` as a float array of at most one dimension, every element finite and in range.
+
+    A number gives a 0-d array, a sequence or 1-D array a 1-D one; numpy integer and float
+    elements are accepted like Python numbers. Booleans, strings, None, empty, nested (2-D or
+    more) and non-finite values are refused.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : object
+        The value to check.
+    low, high : float, optional
+        Bounds of every element; None for no bound.
+    closed : bool or (bool, bool)
+        Whether the bounds belong to the allowed range: both, or (low, high) separately.
+    max_size : int, optional
+        Largest number of elements (a bound on the memory and time the caller will spend).
+
+    Returns
+    -------
+    ndarray
+        float64, ``ndim`` 0 or 1.
+    """
+    try:
+        array = np.asarray(value)
+    except (ValueError, TypeError, OverflowError):
+        array = np.asarray(None)
+    if array.ndim > 1 or array.size == 0 or array.dtype.kind not in "iuf":
+        raise ParameterError(
+            f"{name} = {_brief(value)} is not a number or a 1-D array of numbers "
+            f"(got {'shape ' + str(array.shape) if array.ndim > 1 else type(value).__name__})"
+        )
+    if max_size is not None and array.size > max_size:
+        raise ParameterError(f"{name} has {array.size} values: allowed at most {max_size} at once")
+    numbers = array.astype(float)
+    low_closed, high_closed = _closed_ends(closed)
+    inside = np.isfinite(numbers)
+    if low is not None:
+        inside &= numbers >= low if low_closed else numbers > low
+    if high is not None:
+        inside &= numbers <= high if high_closed else numbers < high
+    if not np.all(inside):
+        bad = float(numbers[~inside].flat[0])
+        allowed = _range_text(low, high, "finite numbers", closed)
+        raise ParameterError(f"{name} = {bad!r} is out of range: allowed {allowed}")
+    return numbers
+
+
+def _brief(value: Any) -> str:
+    """``repr(value)``, shortened for a message."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def check_instance(name: str, value: Any, kind: type) -> Any:
+    """``value`` if it is an instance of ``kind`` (e.g. a TetherSystem where one is expected)."""
+    if not isinstance(value, kind):
+        raise ParameterError(
+            f"{name} = {_brief(value)} is not a {kind.__name__} (got {type(value).__name__})"
+        )
+    return value
+
+
 def check_eccentricity(e: Any) -> float:
     """``e`` as a ``float`` if it is the eccentricity of an elliptic orbit, in [0, 1)."""
     return check_number("e", e, 0.0, 1.0, closed=(True, False))
@@ -123,7 +197,11 @@ def check_eccentricity(e: Any) -> float:
 
 def check_choice(name: str, value: Any, allowed: Sequence[Any]) -> Any:
     """``value`` if it is one of ``allowed`` (compared by equality, booleans excluded)."""
-    if isinstance(value, bool) or value not in allowed:
+    try:
+        known = not isinstance(value, bool) and value in allowed
+    except (TypeError, ValueError):  # e.g. an array, whose comparison has no single truth value
+        known = False
+    if not known:
         raise ParameterError(
             f"{name} = {value!r} is unknown: allowed {', '.join(map(str, allowed))}"
         )
