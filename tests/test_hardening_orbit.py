@@ -119,6 +119,7 @@ def test_the_longest_libration_is_allowed():
         {"sat_mass_kg": 1e300},
         {"sat_mass_kg": 10**400},
         {"sat_mass_kg": 1e-300},
+        {"sat_mass_kg": 1e-13},
         {"end_mass_kg": 1e308},
         {"tether_mass_kg": 1e-300},
         {"tether_mass_kg": 1e300},
@@ -326,9 +327,9 @@ def test_orbits_with_bad_elements_are_orbit_errors():
 
 @settings(max_examples=25, deadline=None)
 @given(
-    sat_kg=st.floats(1e-6, 1e9),
+    sat_kg=st.floats(1e-12, 1e9),
     end_ratio=st.one_of(st.just(0.0), st.floats(1e-12, 1e3)),
-    tether_ratio=st.one_of(st.just(0.0), st.floats(1e-9, 1e3)),
+    tether_ratio=st.one_of(st.just(0.0), st.floats(1e-12, 1e3)),
     radius_km=st.floats(6600.0, 1e6),
     length_fraction=st.floats(1e-5, 1.0),
     ballistic=st.floats(1e-2, 1e5),

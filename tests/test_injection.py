@@ -86,9 +86,16 @@ systems = st.builds(
 
 
 @settings(max_examples=40, deadline=None)
-@given(system=systems, theta_m=st.floats(5.0, 85.0), frac=st.floats(-1.0, 1.0))
+@given(
+    system=systems,
+    theta_m=st.floats(5.0, 85.0),
+    frac=st.floats(-1.0, 1.0, allow_subnormal=False),
+)
 def test_first_cut_momentum(system, theta_m, frac):
-    """G's velocity is the mass-weighted velocity of S, B and every tether element."""
+    """G's velocity is the mass-weighted velocity of S, B and every tether element.
+
+    Subnormal δ are left out: a relative comparison means nothing at 1e-315 km/s, where the two
+    sums differ in their last representable bit."""
     delta = frac * theta_m
     first = first_cut(system, theta_m, delta)
     w, R, L = system.omega_o_rad_s, system.orbit_radius_km, system.length_km

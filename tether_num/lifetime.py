@@ -375,7 +375,8 @@ class Decay:
 
     @property
     def final(self) -> Orbit:
-        """The orbit at re-entry (perigee at the re-entry height)."""
+        """The orbit at re-entry (perigee at the re-entry height), or where the decay stopped at
+        :data:`MAX_LIFETIME_YEARS`."""
         return Orbit(float(self.a_km[-1]), float(self.e[-1]))
 
     def to_dict(self) -> dict:

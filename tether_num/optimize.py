@@ -49,6 +49,7 @@ from .injection import (
     libration,
     libration_rhs,
     one_cut,
+    release_satellite,
     second_cut,
 )
 from .lifetime import Lifetime, king_hele
@@ -377,12 +378,13 @@ class _Problem:
         self, lib: Libration, nu_c_deg: Sequence[float], tension: bool
     ) -> tuple[np.ndarray, float]:
         """(objective at each ν_c, min G at the first ν_c); the penalty only if ``tension``."""
-        second = second_cut(lib.first, np.array(nu_c_deg), lib, warn=False)
+        nu_c = np.radians(nu_c_deg)
+        second = release_satellite(lib.first, nu_c, *lib.state(nu_c))
         life = king_hele(second.orbit, self.system, self.atmosphere, warn=False).lifetime_s
         f = -np.log(np.maximum(life, 1.0) / REFERENCE_LIFETIME_S)
         if not tension:
             return f, math.inf
-        slack = np.asarray(second.tension_factor_min)
+        slack = np.asarray(slack_check(lib, nu_c).tension_factor_min)
         return f + TENSION_PENALTY * np.minimum(slack, 0.0) ** 2, float(slack[0])
 
     def __call__(self, y: np.ndarray) -> tuple[float, np.ndarray]:

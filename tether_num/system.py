@@ -29,14 +29,16 @@ MAX_ORBIT_RADIUS_KM = 1e6
 """Largest deployment orbit radius R_O, km: the Earth's sphere of influence ends near 1e6 km (Hill
 sphere ≈ 1.5e6 km), beyond it a Keplerian orbit about the Earth is no model at all."""
 
-SAT_MASS_RANGE_KG = (1e-6, 1e9)
-"""Range of the satellite mass M, kg (1 mg to a million tonnes)."""
+SAT_MASS_RANGE_KG = (1e-12, 1e9)
+"""Range of the satellite mass M, kg: up to a million tonnes; the bottom is a numerical floor
+(subnormal masses lose their digits), far below any satellite, so that the models' own checks
+(e.g. the mass ratios of :mod:`tether_num.modes`) are the ones that speak."""
 
 MAX_MASS_KG = 1e9
 """Largest end mass m and tether mass ρL, kg."""
 
-MIN_TETHER_MASS_RATIO = 1e-9
-"""Smallest non-zero tether mass as a fraction of M: M/ρL ≤ 1e9 keeps the tension scale ρ n² L² and
+MIN_TETHER_MASS_RATIO = 1e-12
+"""Smallest non-zero tether mass as a fraction of M: M/ρL ≤ 1e12 keeps the tension scale ρ n² L² and
 σ_eq² = σ_S² + 2 (M/ρL) σ_S far from overflow (ρL = 0 itself is allowed)."""
 
 BALLISTIC_RANGE_KG_M2 = (1e-2, 1e5)
@@ -58,11 +60,11 @@ class TetherSystem:
     Parameters
     ----------
     sat_mass_kg : float
-        Satellite mass M at the tether end S, kg, in [1e-6, 1e9].
+        Satellite mass M at the tether end S, kg, in [1e-12, 1e9].
     end_mass_kg : float
         Mass m left at the other tether end B, kg, in [0, 1e9].
     tether_mass_kg : float
-        Tether mass ρL, kg: 0 (massless) or in [1e-9 M, 1e9].
+        Tether mass ρL, kg: 0 (massless) or in [1e-12 M, 1e9].
     length_km : float
         Deployed tether length L, km, in [1e-3, 0.1 R_O].
     orbit_radius_km : float
