@@ -296,14 +296,14 @@ def exit_status(argv):
 @pytest.mark.parametrize(
     "argv, fragment",
     [
-        (["--theta-l", "-1", "--lambda", "1"], "theta_l_deg"),
-        (["--theta-l", "90", "--lambda", "1"], "theta_l_deg"),
+        (["--theta-l", "-1", "--lambda", "1"], "--theta-l = -1"),
+        (["--theta-l", "90", "--lambda", "1"], "--theta-l = 90"),
         (["--theta-l", "30", "--lambda", "-0.5"], "lambda"),
         (["--theta-l", "0:10:0", "--lambda", "1"], "step > 0"),
         (["--theta-l", "0:10:-1", "--lambda", "1"], "step > 0"),
         (["--theta-l", "30", "--lambda", "0:70:-0.05"], "step > 0"),
-        (["--theta-l", "0:65:1e-8", "--lambda", "1"], "--force"),
-        (["--theta-l", "0:65:0.01", "--lambda", "0:70:0.001"], "--force"),
+        (["--theta-l", "0:65:1e-8", "--lambda", "1"], "more than 10000 values"),
+        (["--theta-l", "0:60:0.01", "--lambda", "0:69.99:0.007"], "--force"),
         (["--theta-l", "30", "--lambda", "1", "--direction", "up"], "invalid choice"),
         (["--theta-l", "abc", "--lambda", "1"], "not a number"),
     ],

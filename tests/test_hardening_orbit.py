@@ -302,11 +302,13 @@ def test_junk_gives_a_result_or_a_tether_error(name, value):
 )
 def test_check_vector_refuses_non_vectors(value):
     with pytest.raises(TetherError, match="nu_c"):
-        check_vector("nu_c", value)
+        check_vector("nu_c", value, scalar=True)
 
 
 def test_check_vector_keeps_numbers_and_vectors():
-    assert check_vector("x", np.int64(3)).ndim == 0
+    assert check_vector("x", np.int64(3), scalar=True).ndim == 0
+    with pytest.raises(TetherError, match="one-dimensional"):
+        check_vector("x", np.int64(3))
     assert check_vector("x", [1, 2.5], 0.0).tolist() == [1.0, 2.5]
     with pytest.raises(TetherError, match="at most 2"):
         check_vector("x", [1, 2, 3], max_size=2)

@@ -311,7 +311,7 @@ def compare_approximations(
     """
     check_instance("system", system, TetherSystem)
     lengths, thetas, deltas, nus = (
-        np.atleast_1d(check_vector(name, x))
+        np.atleast_1d(check_vector(name, x, scalar=True))
         for name, x in (
             ("lengths_km", lengths_km),
             ("theta_m_deg", theta_m_deg),

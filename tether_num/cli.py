@@ -51,6 +51,7 @@ LIBRARY_NAMES = {
     "nu_c_deg": "nu_c",
     "n_modes": "modes",
     "n_points": "eigenfunctions",
+    "theta_l_deg": "theta_l",
 }
 """Argument names of the library that a command's option sets under another name (argparse dest);
 an error message naming one of them names the option instead (:func:`name_options`)."""
@@ -802,20 +803,9 @@ def _configure_floquet(p: argparse.ArgumentParser) -> None:
 
 def _run_floquet(args: argparse.Namespace) -> tuple[dict, str]:
     from .errors import ParameterError
-    from .floquet import MAX_CHART_POINTS, floquet_chart, monodromy
+    from .floquet import floquet_chart, monodromy
 
     def axis(flag: str, text: str) -> list[float]:
-        count = 0  # the values a range would list, counted before listing them
-        for part in text.split(","):
-            try:
-                start, stop, step = map(float, part.split(":"))
-            except ValueError:  # a single value, or a malformed part parse_values rejects
-                start, stop, step = 0.0, 0.0, 1.0
-            count += int(max(stop - start, 0.0) / step) + 1 if step > 0 else 1
-        if count > MAX_CHART_POINTS and not args.force:
-            raise ParameterError(
-                f"{flag} {text} has {count} values (> {MAX_CHART_POINTS}): use --force"
-            )
         try:
             return parse_values(text)
         except argparse.ArgumentTypeError as exc:

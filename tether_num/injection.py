@@ -536,7 +536,7 @@ def release_satellite(
     check_instance("first", first, FirstCut)
     nu, th, dth = np.broadcast_arrays(
         *(
-            check_vector(name, x, max_size=MAX_CUTS)
+            check_vector(name, x, max_size=MAX_CUTS, scalar=True)
             for name, x in (
                 ("nu_c_rad", nu_c_rad),
                 ("theta_c_rad", theta_c_rad),
@@ -594,7 +594,7 @@ def second_cut(
     from .tension import slack_check
 
     check_instance("first", first, FirstCut)
-    nu_c = np.radians(check_vector("nu_c_deg", nu_c_deg, max_size=MAX_CUTS))
+    nu_c = np.radians(check_vector("nu_c_deg", nu_c_deg, max_size=MAX_CUTS, scalar=True))
     if np.any(nu_c <= first.nu_i_rad):
         raise ParameterError(
             f"nu_c = {np.degrees(np.min(nu_c)):.6g} deg is out of range: the second "

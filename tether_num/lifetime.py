@@ -111,7 +111,7 @@ def drag_parameter_km2_kg(
     ballistic_kg_m2 = check_number("ballistic_kg_m2", ballistic_kg_m2, 0.0, closed=False)
     inclination_deg = check_number("inclination_deg", inclination_deg, 0.0, 180.0)
     area_per_mass_km2_kg = 1.0 / (ballistic_kg_m2 * 1e6)
-    a = check_vector("a_km", a_km, R_E_KM, MAX_SEMIMAJOR_AXIS_KM, closed=(False, True))
+    a = check_vector("a_km", a_km, R_E_KM, MAX_SEMIMAJOR_AXIS_KM, closed=(False, True), scalar=True)
     n = np.sqrt(MU_KM3_S2 / a) / a
     return (
         area_per_mass_km2_kg
@@ -203,8 +203,8 @@ def _checked_elements(orbit: Orbit, max_size: int = MAX_CUTS) -> tuple[np.ndarra
     check_instance("orbit", orbit, Orbit)
     try:
         a, e = np.broadcast_arrays(
-            check_vector("a_km", orbit.a_km, max_size=max_size),
-            check_vector("e", orbit.e, max_size=max_size),
+            check_vector("a_km", orbit.a_km, max_size=max_size, scalar=True),
+            check_vector("e", orbit.e, max_size=max_size, scalar=True),
         )
     except (ParameterError, ValueError) as exc:
         raise OrbitError(

@@ -220,7 +220,7 @@ def scan_from(
     lib: Libration, nu_c_deg: np.ndarray, atmosphere: Atmosphere | None = None, warn: bool = True
 ) -> CutScan:
     """:class:`CutScan` of second cuts at ``nu_c_deg`` from an integrated libration."""
-    nu_c = check_vector("nu_c_deg", nu_c_deg, max_size=MAX_CUTS)
+    nu_c = check_vector("nu_c_deg", nu_c_deg, max_size=MAX_CUTS, scalar=True)
     second = second_cut(lib.first, nu_c, lib, warn=False)
     life = king_hele(second.orbit, lib.first.system, atmosphere, warn=warn)
     assert second.tension is not None  # second_cut always checks the tension
@@ -246,7 +246,7 @@ def nu_c_scan(
     atmosphere : Atmosphere, optional
         Default: the exponential model at the system's T_e.
     """
-    nu_c = check_vector("nu_c_deg", nu_c_deg, max_size=MAX_CUTS)
+    nu_c = check_vector("nu_c_deg", nu_c_deg, max_size=MAX_CUTS, scalar=True)
     lib = libration(first_cut(system, theta_m_deg, delta_deg), float(np.max(nu_c)))
     return scan_from(lib, nu_c, atmosphere)
 

@@ -205,7 +205,7 @@ def slack_check(lib: Libration, nu_c_rad: ArrayLike) -> SlackCheck:
         For a ν_c that is not a finite number or 1-D array, or lies outside the integrated span.
     """
     check_instance("lib", lib, Libration)
-    nu_c = check_vector("nu_c_rad", nu_c_rad)
+    nu_c = check_vector("nu_c_rad", nu_c_rad, scalar=True)
     g_c = libration_tension_factor(lib, nu_c)
     nu_min, g_min = _tension_factor_minima(
         lib.solution, lib.first.e, lib.first.nu_i_rad, lib.nu_end_rad

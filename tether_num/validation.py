@@ -12,7 +12,6 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 
 from .errors import ParameterError
 
@@ -119,79 +118,6 @@ def check_number(
     return number
 
 
-def check_vector(
-    name: str,
-    value: Any,
-    low: float | None = None,
-    high: float | None = None,
-    *,
-    closed: bool | tuple[bool, bool] = True,
-    max_size: int | None = None,
-) -> NDArray[np.float64]:
-    """``value`` as a float array of at most one dimension, every element finite and in range.
-
-    A number gives a 0-d array, a sequence or 1-D array a 1-D one; numpy integer and float
-    elements are accepted like Python numbers. Booleans, strings, None, empty, nested (2-D or
-    more) and non-finite values are refused.
-
-    Parameters
-    ----------
-    name : str
-        The argument's name, for the message.
-    value : object
-        The value to check.
-    low, high : float, optional
-        Bounds of every element; None for no bound.
-    closed : bool or (bool, bool)
-        Whether the bounds belong to the allowed range: both, or (low, high) separately.
-    max_size : int, optional
-        Largest number of elements (a bound on the memory and time the caller will spend).
-
-    Returns
-    -------
-    ndarray
-        float64, ``ndim`` 0 or 1.
-    """
-    try:
-        array = np.asarray(value)
-    except (ValueError, TypeError, OverflowError):
-        array = np.asarray(None)
-    if array.ndim > 1 or array.size == 0 or array.dtype.kind not in "iuf":
-        raise ParameterError(
-            f"{name} = {_brief(value)} is not a number or a 1-D array of numbers "
-            f"(got {'shape ' + str(array.shape) if array.ndim > 1 else type(value).__name__})"
-        )
-    if max_size is not None and array.size > max_size:
-        raise ParameterError(f"{name} has {array.size} values: allowed at most {max_size} at once")
-    numbers = array.astype(float)
-    low_closed, high_closed = _closed_ends(closed)
-    inside = np.isfinite(numbers)
-    if low is not None:
-        inside &= numbers >= low if low_closed else numbers > low
-    if high is not None:
-        inside &= numbers <= high if high_closed else numbers < high
-    if not np.all(inside):
-        bad = float(numbers[~inside].flat[0])
-        allowed = _range_text(low, high, "finite numbers", closed)
-        raise ParameterError(f"{name} = {bad!r} is out of range: allowed {allowed}")
-    return numbers
-
-
-def _brief(value: Any) -> str:
-    """``repr(value)``, shortened for a message."""
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
-def check_instance(name: str, value: Any, kind: type) -> Any:
-    """``value`` if it is an instance of ``kind`` (e.g. a TetherSystem where one is expected)."""
-    if not isinstance(value, kind):
-        raise ParameterError(
-            f"{name} = {_brief(value)} is not a {kind.__name__} (got {type(value).__name__})"
-        )
-    return value
-
-
 def check_eccentricity(e: Any) -> float:
     """``e`` as a ``float`` if it is the eccentricity of an elliptic orbit, in [0, 1)."""
     return check_number("e", e, 0.0, 1.0, closed=(True, False))
@@ -219,8 +145,13 @@ def check_vector(
     closed: bool | tuple[bool, bool] = True,
     min_size: int = 1,
     max_size: int | None = None,
+    scalar: bool = False,
 ) -> np.ndarray:
     """``value`` as a one-dimensional float array of finite numbers in [low, high] (or open).
+
+    numpy integer and float elements are accepted like Python numbers; booleans, strings, None,
+    nested (2-D or more) and non-finite values are refused. With ``scalar`` a single number is
+    accepted too, and returned as a 0-d array.
 
     Parameters
     ----------
@@ -233,11 +164,15 @@ def check_vector(
     closed : bool or (bool, bool)
         Whether the bounds belong to the allowed range, as for :func:`check_number`.
     min_size, max_size : int, optional
-        Allowed number of elements; None for no upper limit.
+        Allowed number of elements (a bound on the memory and time the caller will spend); None
+        for no upper limit.
+    scalar : bool
+        Whether a single number is allowed (returned with ``ndim`` 0).
 
     Returns
     -------
-    ndarray, shape (k,), float64
+    ndarray, float64
+        Shape (k,), or () for an allowed single number.
     """
     try:
         array = None if isinstance(value, (str, bytes)) else np.asarray(value)
@@ -245,15 +180,17 @@ def check_vector(
             array = np.asarray(value, dtype=object)  # checked element by element below
     except (TypeError, ValueError):  # ragged nesting
         array = None
+    if scalar and array is not None and array.ndim == 0:
+        return np.asarray(check_number(name, value, low, high, closed=closed))
     if array is None or array.ndim != 1:
         shape = "" if array is None else f" (shape {array.shape})"
         raise ParameterError(
-            f"{name} = {_brief(value)}{shape} is not allowed: give a one-dimensional sequence "
-            "of finite numbers"
+            f"{name} = {_brief(value)}{shape} is not allowed: give "
+            f"{'a number or ' if scalar else ''}a one-dimensional sequence of finite numbers"
         )
     if array.size < min_size or (max_size is not None and array.size > max_size):
         allowed = _range_text(min_size, max_size, "sizes")
-        raise ParameterError(f"{name} has {array.size} elements: allowed {allowed}")
+        raise ParameterError(f"{name} has {array.size} elements: allowed {allowed} at once")
     if array.dtype.kind in "iuf":
         numbers = array.astype(float)
         low_closed, high_closed = _closed_ends(closed)
