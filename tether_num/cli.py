@@ -737,6 +737,119 @@ def _run_floquet(args: argparse.Namespace) -> tuple[dict, str]:
     return chart.to_dict(), summary
 
 
+# --- tether map ----------------------------------------------------------------------------------
+
+
+def _configure_map(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--kind",
+        default="floquet",
+        metavar="KIND",
+        help="floquet (e = 0 Floquet growth) or elliptic (e > 0 growth over --orbits) "
+        "(default floquet)",
+    )
+    p.add_argument(
+        "--m",
+        dest="map_m",
+        default="0:40:0.25",
+        metavar="KG",
+        help="end masses m, kg: a range start:stop:step or a list (default 0:40:0.25)",
+    )
+    p.add_argument(
+        "--theta-m",
+        default="50:62:0.1",
+        metavar="DEG",
+        help="amplitudes theta_M before the first cut (delta = 0), deg (default 50:62:0.1)",
+    )
+    p.add_argument("--modes", type=int, default=6, metavar="N", help="modes 1..N (default 6)")
+    p.add_argument(
+        "--orbits", type=int, default=40, metavar="K", help="orbits per case, elliptic (default 40)"
+    )
+    p.add_argument(
+        "--out", type=Path, required=True, metavar="DIR", help="folder of the map (created)"
+    )
+    p.add_argument(
+        "--engine",
+        choices=("dask", "processes", "serial"),
+        default="dask",
+        help="dask.distributed (a LocalCluster unless --scheduler), a process pool, or serial "
+        "(default dask)",
+    )
+    p.add_argument(
+        "--workers", type=int, default=None, metavar="W", help="workers (default: all cores)"
+    )
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="tcp://HOST:PORT",
+        help="use the dask cluster of this scheduler instead of a LocalCluster",
+    )
+    p.add_argument(
+        "--chunk-size",
+        type=int,
+        default=None,
+        metavar="N",
+        help="cases per chunk (default one row of theta_M)",
+    )
+    p.add_argument(
+        "--resume", action="store_true", help="continue the map in --out: compute missing chunks"
+    )
+    p.add_argument("--force", action="store_true", help="allow a map of more than 10^7 cases")
+    add_system_options(p, skip=("--m",))
+    add_json_option(p)
+
+
+def _run_map(args: argparse.Namespace) -> tuple[dict, str]:
+    from .errors import ParameterError
+    from .maps import MAX_MAP_CASES, run_map
+
+    def count(text: str) -> float:  # the values of an axis, counted before listing them
+        total = 0.0
+        for part in text.split(","):
+            try:
+                start, stop, step = map(float, part.split(":"))
+            except ValueError:  # a single value, or a malformed part parse_values rejects
+                total += 1
+                continue
+            ok = step > 0 and stop >= start and math.isfinite(stop - start)
+            total += math.floor((stop - start) / step) + 1 if ok else 1
+        return total
+
+    cases = count(args.map_m) * count(args.theta_m)
+    if cases > MAX_MAP_CASES and not args.force:
+        raise ParameterError(f"the map has {cases:.0f} cases (> {MAX_MAP_CASES}): use --force")
+    axes = {}
+    for flag, text in (("--m", args.map_m), ("--theta-m", args.theta_m)):
+        try:
+            axes[flag] = parse_values(text)
+        except argparse.ArgumentTypeError as exc:
+            raise ParameterError(f"{flag}: {exc}") from None
+    run = run_map(
+        system_from_args(args),
+        args.kind,
+        axes["--m"],
+        axes["--theta-m"],
+        args.out,
+        n_modes=args.modes,
+        orbits=args.orbits,
+        engine=args.engine,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        chunk_size=args.chunk_size,
+        resume=args.resume,
+        force=args.force,
+    )
+    result = run.to_dict()
+    summary = (
+        f"{args.kind} growth map: {result['cases']} cases in {result['chunks']} chunks "
+        f"({len(run.chunks_computed)} computed, {result['chunks_reused']} reused) on "
+        f"{run.engine} in {run.seconds:.1f} s; largest growth {result['max_growth_per_orbit']} "
+        f"e-folds per orbit, {result['slack_cases']} slack, {result['failed_cases']} failed\n"
+        f"  {run.files['dataset']}\n  {run.files['figure']}"
+    )
+    return result, summary
+
+
 COMMANDS: dict[str, Command] = {
     "orbit": Command("final orbit of the two-cut injection (exact)", _configure_orbit, _run_orbit),
     "derive": Command(
@@ -773,6 +886,11 @@ COMMANDS: dict[str, Command] = {
         "Floquet multipliers of the time equations in a circular orbit (Ince-Strutt chart)",
         _configure_floquet,
         _run_floquet,
+    ),
+    "map": Command(
+        "maps of every mode's growth exponent over m x theta_M (NetCDF + PNG, dask)",
+        _configure_map,
+        _run_map,
     ),
     "reproduce": Command(
         "write the paper's figures and tables into a folder", _configure_reproduce, _run_reproduce
