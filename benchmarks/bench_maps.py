@@ -130,8 +130,8 @@ def main() -> None:
     print(
         f"Elliptic map (e > 0, 40 orbits, {MODES} modes): {sample} random cases timed serially, "
         f"{per_case:.3f} s per case; extrapolated to {full} cases: {per_case * full / 3600:.2f} h "
-        f"on one core, {per_case * full / speedup / 3600:.2f} h on the {args.workers} workers "
-        f"(at the Floquet map's speed-up {speedup:.2f}x)"
+        f"on one core; on {args.workers} free cores {per_case * full / args.workers / 3600:.2f} h "
+        f"(at this run's Floquet speed-up {speedup:.2f}x: {per_case * full / speedup / 3600:.2f} h)"
     )
     print(f"  (files in {work})")
 
