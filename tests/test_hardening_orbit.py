@@ -189,10 +189,10 @@ def test_injection_lifetimes_carry_the_flags(capsys):
 @pytest.mark.parametrize(
     ("argv", "name"),
     [
-        (["--ballistic", "1e-9"], "ballistic_kg_m2"),
-        (["--ballistic", "1e12"], "ballistic_kg_m2"),
+        (["--ballistic", "1e-9"], "--ballistic = 1e-09 is out of range"),
+        (["--ballistic", "1e12"], "--ballistic = 1000000000000.0 is out of range"),
         (["--exo-temp", "1e-3"], "temperature"),
-        (["--exo-temp", "1e6"], "exospheric_temperature_K"),
+        (["--exo-temp", "1e6"], "--exo-temp = 1000000.0 is out of range"),
     ],
 )
 def test_cli_degenerate_drag_inputs_are_refused(capsys, argv, name):
@@ -310,7 +310,7 @@ def test_check_vector_keeps_numbers_and_vectors():
     with pytest.raises(TetherError, match="one-dimensional"):
         check_vector("x", np.int64(3))
     assert check_vector("x", [1, 2.5], 0.0).tolist() == [1.0, 2.5]
-    with pytest.raises(TetherError, match="at most 2"):
+    with pytest.raises(TetherError, match=r"allowed sizes in \[1, 2\]"):
         check_vector("x", [1, 2, 3], max_size=2)
 
 

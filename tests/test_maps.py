@@ -234,9 +234,9 @@ def test_unreachable_scheduler_is_a_clear_error_soon(tmp_path):
         (["--theta-m", "50:62:-0.1"], "step > 0"),
         (["--m", "0:1e5:0.001", "--theta-m", "50:62:0.1"], "use --force"),
         (["--m", "5,3"], "strictly increasing"),
-        (["--theta-m", "95"], "theta_m_deg[0] = 95.0 is out of range"),
+        (["--theta-m", "95"], "--theta-m = 95.0 is out of range"),
         (["--kind", "lyapunov"], "kind = 'lyapunov'"),
-        (["--modes", "0"], "n_modes = 0"),
+        (["--modes", "0"], "--modes = 0"),
         (["--engine", "serial", "--scheduler", "tcp://127.0.0.1:8786"], "engine='dask'"),
     ],
 )

@@ -181,7 +181,7 @@ def check_vector(
     except (TypeError, ValueError):  # ragged nesting
         array = None
     if scalar and array is not None and array.ndim == 0:
-        return np.asarray(check_number(name, value, low, high, closed=closed))
+        return np.asarray(check_number(name, array[()], low, high, closed=closed))
     if array is None or array.ndim != 1:
         shape = "" if array is None else f" (shape {array.shape})"
         raise ParameterError(
