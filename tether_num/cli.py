@@ -99,9 +99,24 @@ _SYSTEM_OPTIONS = (
 )
 
 
-def add_system_options(parser: argparse.ArgumentParser, skip: tuple[str, ...] = ()) -> None:
-    """Add the tethered-system options (SEDSAT defaults) to ``parser``, except the flags in ``skip``."""
+def add_system_options(
+    parser: argparse.ArgumentParser, skip: tuple[str, ...] = (), mass_list: str | None = None
+) -> None:
+    """Add the tethered-system options (SEDSAT defaults) to ``parser``, except the flags in ``skip``.
+
+    With ``mass_list`` (an example range such as "0:15:5") ``--m`` takes a list of end masses for
+    a sweep (``args.m``, a list of floats, default [0]) instead of one value.
+    """
     group = parser.add_argument_group("tethered system (defaults: SEDSAT)")
+    if mass_list is not None:
+        skip += ("--m",)
+        group.add_argument(
+            "--m",
+            type=parse_values,
+            default=[0.0],
+            metavar="KG",
+            help=f"end mass(es) m, kg: a value, a list 0,3,5 or a range {mass_list} (default 0)",
+        )
     for flag, name, text in _SYSTEM_OPTIONS:
         if flag not in skip:
             group.add_argument(
@@ -509,13 +524,6 @@ def _run_derive(args: argparse.Namespace) -> tuple[dict, str]:
 
 def _configure_stability(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--m",
-        type=parse_values,
-        default=[0.0],
-        metavar="KG",
-        help="end mass(es) m, kg: a value, a list 0,3,5 or a range 0:15:5 (default 0)",
-    )
-    p.add_argument(
         "--theta-m",
         type=parse_values,
         default=[55.0],
@@ -545,7 +553,7 @@ def _configure_stability(p: argparse.ArgumentParser) -> None:
         help="compiled DOP853 (numba) or solve_ivp with numpy (default auto)",
     )
     add_sweep_options(p, "verdicts")
-    add_system_options(p, skip=("--m",))
+    add_system_options(p, mass_list="0:15:5")
     add_json_option(p)
 
 
@@ -628,13 +636,6 @@ _OPTIMUM_COLUMNS = (
 
 def _configure_optimize(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--m",
-        type=parse_values,
-        default=[0.0],
-        metavar="KG",
-        help="end mass(es) m, kg: a value, a list 0,3,5 or a range 0:40:1 (default 0)",
-    )
-    p.add_argument(
         "--orbits",
         type=int,
         default=2,
@@ -659,7 +660,7 @@ def _configure_optimize(p: argparse.ArgumentParser) -> None:
         "--reduced", action="store_true", help="hold theta_M and delta fixed and optimise nu_c only"
     )
     add_sweep_options(p, "optima")
-    add_system_options(p, skip=("--m",))
+    add_system_options(p, mass_list="0:40:1")
     add_json_option(p)
 
 
