@@ -229,15 +229,13 @@ def table_output(args: argparse.Namespace, header: list[str], rows: list[list]) 
         from .paper import write_csv
 
         write_csv(args.table, {name: [row[k] for row in rows] for k, name in enumerate(header)})
-    width = max(len(h) for h in header)
 
     def cell(x) -> str:
-        return f"{x:>{width}.10g}" if isinstance(x, float) else f"{str(x):>{width}}"
+        return f"{x:.10g}" if isinstance(x, float) else str(x)
 
-    return "\n".join(
-        ["  ".join(f"{h:>{width}}" for h in header)]
-        + ["  ".join(cell(x) for x in row) for row in rows]
-    )
+    cells = [list(header)] + [[cell(x) for x in row] for row in rows]
+    widths = [max(len(line[k]) for line in cells) for k in range(len(header))]
+    return "\n".join("  ".join(c.rjust(w) for c, w in zip(line, widths)) for line in cells)
 
 
 def parse_values(text: str) -> list[float]:
