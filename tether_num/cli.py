@@ -1018,8 +1018,8 @@ def option_names(command: str) -> dict[str, str]:
 
 
 def name_options(message: str, command: str) -> str:
-    """``message`` with each ``name = `` (or ``name[k] = ``, an element of a list) of an argument
-    of ``command`` written ``--option = ``."""
+    """``message`` with each "name =" of an argument of ``command`` (or "name[k] =", an element of
+    a list) written as the option the user typed, "--option ="."""
     options = option_names(command)
 
     def option(match: re.Match) -> str:
