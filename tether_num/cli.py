@@ -336,6 +336,14 @@ def _configure_orbit(p: argparse.ArgumentParser) -> None:
         help="King-Hele's Eq. 3, the numerical decay, or auto: King-Hele if every "
         "e < 0.02 (default auto)",
     )
+    p.add_argument(
+        "--model",
+        choices=("reduced", "rigid"),
+        default="reduced",
+        help="model between the cuts: the reduced model (G on a Keplerian ellipse, Eq. 2) or the "
+        "coupled planar rigid body with exact gravity, cut at the reduced model's elapsed time "
+        "(default reduced)",
+    )
     add_system_options(p)
     add_json_option(p)
 
@@ -346,20 +354,35 @@ def _run_orbit(args: argparse.Namespace) -> tuple[dict, str]:
 
     system = system_from_args(args)
     first = first_cut(system, args.theta_m, args.delta)
-    second = second_cut(first, args.nu_c)
+    reduced = second_cut(first, args.nu_c)
     single = one_cut(system, args.theta_m, args.delta)
-    approx = approximate_injection(second, args.order)
+    approx = approximate_injection(reduced, args.order)
+    second = reduced
+    if args.model == "rigid":
+        from dataclasses import replace
+
+        from .fullbody import rigid_second_cut
+
+        second = replace(rigid_second_cut(first, args.nu_c), tension=reduced.tension)
     payload = {
+        "model": args.model,
         "system": system.to_dict(),
         "first_cut": first.to_dict(),
         "second_cut": second.to_dict(),
         "one_cut": single.to_dict(),
         "approx": approx.to_dict(),
     }
+    if args.model != "reduced":
+        payload["model_notes"] = {
+            "second_cut": "tension_factor_min and slack are those of the reduced libration "
+            "(the rigid model assumes a taut tether)",
+            "one_cut": "the release formula, the same for every model (no libration phase)",
+            "approx": "epsilon-expansions of the reduced model",
+        }
     summary = "\n".join(
         [
             f"Two-cut injection: m = {system.end_mass_kg:g} kg, theta_M = {args.theta_m:g} deg, "
-            f"delta = {args.delta:g} deg, nu_c = {args.nu_c:g} deg",
+            f"delta = {args.delta:g} deg, nu_c = {args.nu_c:g} deg, model {args.model}",
             f"system: OG = {system.og_km:.6g} km, GS = {system.gs_km:.6g} km, "
             f"epsilon = {system.epsilon:.6g}, beta = {system.beta:.6g}",
             "orbit of G after the first cut:",

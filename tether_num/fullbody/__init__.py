@@ -1,0 +1,10 @@
+"""Fuller models of the tethered system between the cuts (docs/model.md §11).
+
+:mod:`tether_num.fullbody.rigid` is the coupled planar rigid body (exact inverse-square gravity on
+every mass element, G's orbit and the attitude integrated together). The 3-D extension and the
+lumped-mass (beads) tether are not implemented yet.
+"""
+
+from .rigid import RigidCut, RigidModel, rigid_model, rigid_second_cut, time_of_flight
+
+__all__ = ["RigidCut", "RigidModel", "rigid_model", "rigid_second_cut", "time_of_flight"]
