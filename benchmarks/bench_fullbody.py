@@ -7,20 +7,12 @@ target is ≤ 20 ms for the rigid case with the compiled right-hand side.
 """
 
 import argparse
-import time
+
+from _timing import best_of
 
 from tether_num import SEDSAT
 from tether_num.fullbody import rigid_second_cut
 from tether_num.injection import first_cut, second_cut
-
-
-def best_of(repeats, func):
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        result = func()
-        times.append(time.perf_counter() - start)
-    return min(times), result
 
 
 def main() -> None:

@@ -5,21 +5,12 @@ straightforward approach that integrates Eq. 2 again for every ν_c.
 """
 
 import argparse
-import time
 
 import numpy as np
+from _timing import best_of
 
 from tether_num import SEDSAT
 from tether_num.injection import first_cut, libration, second_cut
-
-
-def best_of(repeats, func):
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        result = func()
-        times.append(time.perf_counter() - start)
-    return min(times), result
 
 
 def main() -> None:

@@ -12,11 +12,11 @@ The baselines are timed on a subset and extrapolated (said in the output).
 
 import argparse
 import math
-import time
 import warnings
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+from _timing import timed
 
 from tether_num import SEDSAT, ValidityWarning
 from tether_num import optimize as optimize_module
@@ -26,12 +26,6 @@ from tether_num.optimize import DIFFERENCE_STEP, optimize, optimize_masses, scan
 
 FIG8_MASSES = (0.0, 1.0, 3.0, 5.0, 10.0, 15.0, 32.0)
 FIG45_MASSES = [float(m) for m in range(41)]
-
-
-def timed(func):
-    start = time.perf_counter()
-    result = func()
-    return time.perf_counter() - start, result
 
 
 class PerPointProblem(optimize_module._Problem):

@@ -13,9 +13,9 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # the matrices are small: threads only add cost
 
 import argparse
-import time
 
 import numpy as np
+from _timing import timed
 
 from tether_num import SEDSAT
 from tether_num.modes import (
@@ -26,12 +26,6 @@ from tether_num.modes import (
 )
 
 N_MODES = 6
-
-
-def timed(func):
-    start = time.perf_counter()
-    result = func()
-    return time.perf_counter() - start, result
 
 
 def sweep(masses, method, **options):
