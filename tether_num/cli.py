@@ -833,6 +833,72 @@ def _run_floquet(args: argparse.Namespace) -> tuple[dict, str]:
     return chart.to_dict(), summary
 
 
+# --- tether lyapunov -----------------------------------------------------------------------------
+
+
+def _configure_lyapunov(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--theta-m",
+        type=float,
+        default=55.0,
+        metavar="DEG",
+        help="libration amplitude theta_M before the first cut (delta = 0), deg (default 55)",
+    )
+    p.add_argument("--modes", type=int, default=6, metavar="N", help="transverse modes (default 6)")
+    p.add_argument(
+        "--tolerance",
+        type=float,
+        default=0.005,
+        metavar="X",
+        help="convergence estimate to reach, e-folds per orbit (default 0.005)",
+    )
+    p.add_argument(
+        "--max-orbits",
+        type=int,
+        default=2000,
+        metavar="K",
+        help="most orbits of G integrated (default 2000)",
+    )
+    add_system_options(p)
+    add_json_option(p)
+
+
+def _run_lyapunov(args: argparse.Namespace) -> tuple[dict, str]:
+    from .lyapunov import DEFAULT_MIN_ORBITS, classify_all, lyapunov_exponents
+    from .stability import DIRECTIONS
+
+    result = lyapunov_exponents(
+        system_from_args(args),
+        args.theta_m,
+        n_modes=args.modes,
+        orbits=min(DEFAULT_MIN_ORBITS, max(args.max_orbits, 4)),
+        tolerance=args.tolerance,
+        max_orbits=args.max_orbits,
+    )
+    classes = classify_all(result)
+    header = ["direction", "mode", "lambda", "exponent", "convergence", "converged", "floquet_e0"]
+    rows = [
+        [d, k + 1, round(float(result.lambdas[k]), 6), round(c.exponent_per_orbit, 5)]
+        + [round(c.convergence_per_orbit, 5), bool(result.converged[i, k])]
+        + [round(c.floquet_per_orbit, 5), c.kind]
+        for i, d in enumerate(DIRECTIONS)
+        for k, c in enumerate(classes[i])
+    ]
+    payload = result.to_dict()
+    payload["floquet_per_orbit"] = {
+        d: [c.floquet_per_orbit for c in classes[i]] for i, d in enumerate(DIRECTIONS)
+    }
+    payload["classification"] = {d: [c.kind for c in classes[i]] for i, d in enumerate(DIRECTIONS)}
+    table = table_output(argparse.Namespace(table=None), header + ["class"], rows)
+    summary = (
+        f"largest Lyapunov exponents (e-folds per orbit) at theta_M = {args.theta_m:g} deg, "
+        f"e = {result.e:.6g}, theta_L = {result.theta_l_deg:.6g} deg: {result.orbits} orbits, "
+        f"{'all converged' if result.all_converged else 'NOT all converged'} to "
+        f"{result.tolerance:g}{', tether slack' if result.slack else ''}\n{table}"
+    )
+    return payload, summary
+
+
 # --- tether map ----------------------------------------------------------------------------------
 
 
@@ -982,6 +1048,11 @@ COMMANDS: dict[str, Command] = {
         "Floquet multipliers of the time equations in a circular orbit (Ince-Strutt chart)",
         _configure_floquet,
         _run_floquet,
+    ),
+    "lyapunov": Command(
+        "largest Lyapunov exponent of every mode and direction, with its classification",
+        _configure_lyapunov,
+        _run_lyapunov,
     ),
     "map": Command(
         "maps of every mode's growth exponent over m x theta_M (NetCDF + PNG, dask)",

@@ -15,6 +15,9 @@ Lyapunov exponent later):
     The reduced model on G's real elliptic orbit, :func:`tether_num.stability.stability` over K
     orbits: ``.growth(direction, mode=k)`` (the larger of the two fundamental solutions') and
     ``.slack``.
+``lyapunov`` (e > 0)
+    The largest Lyapunov exponent of :func:`tether_num.lyapunov.lyapunov_exponents`, converged to
+    0.005 per orbit within at most K orbits (``orbits`` is the most orbits), and ``.slack``.
 
 The eigenvalues λ_1…λ_N depend on m only: they are computed once per end mass (and per worker
 process) and passed to the case function.
@@ -61,6 +64,7 @@ from numpy.typing import NDArray
 from .errors import ParameterError, TetherError, ValidityWarning
 from .floquet import THETA_L_MAX_DEG, floquet_chart, theta_l_after_cut
 from .injection import first_cut
+from .lyapunov import DEFAULT_MIN_ORBITS, lyapunov_exponents
 from .stability import DIRECTIONS, RIGID_LAMBDA, stability
 from .sweep import parallel_map
 from .system import TetherSystem
@@ -190,6 +194,34 @@ def elliptic_case(
 register_map_kind(MapKind("floquet", floquet_case, "e = 0 Floquet growth per orbit", False))
 register_map_kind(
     MapKind("elliptic", elliptic_case, "e > 0 envelope growth per orbit over K orbits", True)
+)
+
+
+def lyapunov_case(
+    system: TetherSystem, theta_m_deg: float, lambdas: NDArray[np.float64], orbits: int
+) -> CaseResult:
+    """Largest Lyapunov exponent per orbit (:func:`tether_num.lyapunov.lyapunov_exponents`),
+    converged to its default tolerance within at most ``orbits`` orbits.
+
+    Returns
+    -------
+    CaseResult
+        ``exponent_per_orbit`` of every (direction, mode) and ``.slack``.
+    """
+    higher = [float(x) for x in lambdas[1:]] if lambdas.size > 1 else None
+    result = lyapunov_exponents(
+        system,
+        theta_m_deg,
+        n_modes=lambdas.size,
+        lambdas=higher,
+        orbits=min(DEFAULT_MIN_ORBITS, orbits),
+        max_orbits=orbits,
+    )
+    return CaseResult(result.exponent_per_orbit, result.slack)
+
+
+register_map_kind(
+    MapKind("lyapunov", lyapunov_case, "e > 0 largest Lyapunov exponent per orbit", True)
 )
 
 
@@ -806,7 +838,7 @@ def run_map(
     system : TetherSystem
         The base system; each case replaces its end mass.
     kind : str
-        A map kind of :data:`MAP_KINDS`: "floquet" (e = 0) or "elliptic" (e > 0).
+        A map kind of :data:`MAP_KINDS`: "floquet" (e = 0), "elliptic" or "lyapunov" (e > 0).
     m_kg, theta_m_deg : sequence of float
         Grid axes: end masses m ≥ 0, kg, and amplitudes θ_M in [0, 90), degrees (first cut at
         δ = 0); each strictly increasing.
