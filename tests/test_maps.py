@@ -235,7 +235,7 @@ def test_unreachable_scheduler_is_a_clear_error_soon(tmp_path):
         (["--m", "0:1e5:0.001", "--theta-m", "50:62:0.1"], "use --force"),
         (["--m", "5,3"], "strictly increasing"),
         (["--theta-m", "95"], "--theta-m = 95.0 is out of range"),
-        (["--kind", "lyapunov"], "kind = 'lyapunov'"),
+        (["--kind", "bogus"], "kind = 'bogus'"),
         (["--modes", "0"], "--modes = 0"),
         (["--engine", "serial", "--scheduler", "tcp://127.0.0.1:8786"], "engine='dask'"),
     ],

@@ -930,8 +930,8 @@ def _configure_map(p: argparse.ArgumentParser) -> None:
         "--kind",
         default="floquet",
         metavar="KIND",
-        help="floquet (e = 0 Floquet growth) or elliptic (e > 0 growth over --orbits) "
-        "(default floquet)",
+        help="floquet (e = 0 Floquet growth), elliptic (e > 0 envelope growth over --orbits) or "
+        "lyapunov (e > 0 largest Lyapunov exponents, at most --orbits) (default floquet)",
     )
     p.add_argument(
         "--m",
