@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from functools import partial
+from functools import cache, partial
 from importlib import resources
 
 import numpy as np
@@ -40,7 +40,7 @@ from scipy.optimize import brentq, least_squares
 from .errors import ParameterError
 from .modes import eigenvalues
 from .system import SEDSAT, TetherSystem
-from .validation import check_choice, check_number
+from .validation import check_choice, check_instance, check_number
 
 TABLE1_RESOURCE = "data/table1_printed.csv"
 """Path of the printed Table 1 inside the package."""
@@ -75,9 +75,7 @@ def _check_solver(method: str) -> str:
 
 
 def _check_system(system: TetherSystem) -> TetherSystem:
-    if not isinstance(system, TetherSystem):
-        raise ParameterError(f"system = {system!r} is not a TetherSystem")
-    return system
+    return check_instance("system", system, TetherSystem)
 
 
 def _model_row(system: TetherSystem, end_mass_kg: float, method: str) -> NDArray[np.float64]:
@@ -228,7 +226,13 @@ def table1_comparison(system: TetherSystem = SEDSAT, method: str = "legendre") -
     -------
     Table1Comparison
     """
-    system, method = _check_system(system), _check_solver(method)
+    return _table1_comparison(_check_system(system), _check_solver(method))
+
+
+@cache
+def _table1_comparison(system: TetherSystem, method: str) -> Table1Comparison:
+    """:func:`table1_comparison` once per (system, method): the ``table1`` item and ``claims.md``
+    both need it, and the exact solver takes about a second per mass."""
     table = printed_table1()
     model = np.array([_model_row(system, m, method) for m in table.masses_kg])
     return Table1Comparison(

@@ -19,9 +19,6 @@ TENSION_MASSES_KG = (0.0, 1.0, 3.0, 5.0, 10.0, 15.0)
 EIGEN_MASSES_KG = tuple(np.linspace(0.0, 15.0, 151).tolist())
 """End masses of the eigenvalue curves (Fig. 10), kg."""
 
-TABLE1_MASSES_KG = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 10.0, 15.0)
-"""End masses of Table 1, kg."""
-
 EIGENFUNCTION_MASSES_KG = (0.0, 1.0, 5.0, 15.0)
 """End masses of the eigenfunction panels (Fig. 11), kg."""
 
@@ -104,19 +101,16 @@ def fig11(out: Path, system: TetherSystem) -> list[Path]:
 def table1(out: Path, system: TetherSystem) -> list[Path]:
     """λ_2…λ_6 (λ_1 = 1) from the exact characteristic equation in Ferrers functions
     (``table1``), and the printed values beside them (``table1_comparison``)."""
-    from ..modes import eigenvalues
     from ..reference import table1_comparison
 
-    rows = [
-        (m, *eigenvalues(system.replace(end_mass_kg=m), 6, "legendre").lambdas[1:])
-        for m in TABLE1_MASSES_KG
-    ]
-    header = ("m_kg", *(f"lambda_{i}" for i in range(2, 7)))
-    comparison = table1_comparison(system).rows()
+    comparison = table1_comparison(system)  # the model at the printed masses, legendre
+    rows = [(m, *map(float, lambdas)) for m, lambdas in zip(comparison.masses_kg, comparison.model)]
+    header = ("m_kg", *(f"lambda_{i}" for i in comparison.modes))
+    side_by_side = comparison.rows()
     return write_table(out / "table1", header, rows) + write_table(
         out / "table1_comparison",
-        tuple(comparison[0]),
-        [tuple(row.values()) for row in comparison],
+        tuple(side_by_side[0]),
+        [tuple(row.values()) for row in side_by_side],
     )
 
 
